@@ -1,0 +1,16 @@
+#pragma once
+
+namespace shz {
+
+struct OutputParams {
+  double snapshot_interval = 1.0;    // VTU snapshot every this much lambda [rad]; 0 = none
+  double timeseries_interval = 0.05; // timeseries row every this much lambda [rad]
+  double settle_snapshot_interval = 0.05; // VTU snapshot interval during settling [s]; 0 = none
+};
+
+struct CheckpointParams {
+  double interval_s = 300.0;  // wall-clock seconds between checkpoints
+  int keep = 2;               // number of checkpoints kept
+};
+
+}  // namespace shz
