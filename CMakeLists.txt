@@ -57,6 +57,7 @@ shz_layer(setup DEPS shz_engine)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
 shz_layer(cli DEPS shz_io CLI11::CLI11)
+target_compile_definitions(shz_cli PRIVATE SHZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The quick preset is embedded so `shearzone run` works from any directory.
 file(READ ${CMAKE_SOURCE_DIR}/configs/quick.toml SHZ_QUICK_TOML)
@@ -97,8 +98,20 @@ if(benchmark_FOUND)
 endif()
 
 if(SHZ_FUZZ)
-  add_executable(fuzz_config ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_config.cpp)
-  target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
+  # The config sources are compiled into the target itself rather than linked
+  # from shz_io: libFuzzer needs their coverage instrumentation to steer, and
+  # the fuzz build then does not depend on the state of the other layers.
+  file(GLOB fuzz_config_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/io/config_*.cpp)
+  add_executable(fuzz_config ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_config.cpp
+                 ${fuzz_config_srcs} ${CMAKE_SOURCE_DIR}/src/io/units.cpp)
+  target_include_directories(fuzz_config PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(fuzz_config PRIVATE -O1 -fsanitize=fuzzer,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_config PRIVATE shz_io)
+  target_link_libraries(fuzz_config PRIVATE PkgConfig::TOMLPP)
+  # Compile-only check that the third-party headers the io layer uses build
+  # with this compiler (clang) too.
+  add_library(fuzz_header_check OBJECT ${CMAKE_SOURCE_DIR}/tests/fuzz/header_check.cpp)
+  target_link_libraries(fuzz_header_check PRIVATE PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+  add_dependencies(fuzz_config fuzz_header_check)
 endif()

@@ -3,17 +3,39 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/commands.hpp"
+#include "cli/simulation.hpp"
+#include "io/config_loader.hpp"
+
 namespace shz::cli {
 
 int main(int argc, char** argv) {
-  CLI::App app{"shearzone: DEM of sheared granular mixtures in a split-bottom cell"};
+  CLI::App app{"shearzone: DEM of sheared granular mixtures in a split-bottom shear cell"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "shearzone 0.1.0");
+  CommandRegistry reg;
+  add_run_commands(app, reg);
+  add_info_command(app, reg);
+  add_contact_command(app, reg);
+  add_plot_command(app, reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitBadInput;
   }
-  return 0;
+  try {
+    return reg.run();
+  } catch (const io::ConfigError& e) {
+    std::cerr << "shearzone: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "shearzone: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "shearzone: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
 }
 
 }  // namespace shz::cli

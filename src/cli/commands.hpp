@@ -1,0 +1,19 @@
+#pragma once
+// Each command registers its CLI11 subcommand and the action to run once the
+// command line parsed; the action runs outside CLI11 so errors map to exit codes.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace shz::cli {
+
+struct CommandRegistry {
+  std::function<int()> action;
+  int run() const { return action ? action() : 0; }
+};
+
+void add_run_commands(CLI::App& app, CommandRegistry& reg);   // run, resume
+void add_info_command(CLI::App& app, CommandRegistry& reg);
+void add_contact_command(CLI::App& app, CommandRegistry& reg);
+void add_plot_command(CLI::App& app, CommandRegistry& reg);
+
+}  // namespace shz::cli

@@ -1,0 +1,50 @@
+#include "cli/model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "contact/restitution_theory.hpp"
+#include "setup/materials.hpp"
+
+namespace shz::cli {
+
+Model build_model(const SimConfig& c) {
+  Model m;
+  m.config = c;
+  m.species = apply_material_case(c.species, c.sample.material_case);
+  double d_max = 0;
+  for (const Species& s : m.species) d_max = std::max(d_max, s.diameter * (1 + s.polydispersity));
+  m.skin = c.run.skin * d_max;
+  m.cell = make_shear_cell(c.cell, d_max + m.skin);
+  m.counts = sample_counts(c.sample, m.species, m.cell.area_fraction());
+  if (m.counts.total() <= 0) throw std::invalid_argument("sample: no particles (check sample.X and counts)");
+  m.omega = c.cell.omega;
+  m.table = build_pair_table(m.species, c.contact, c.walls, std::abs(c.cell.omega) * c.cell.split_radius);
+  m.rayleigh_A = rayleigh_time(m.species[0]);
+  m.rayleigh_B = rayleigh_time(m.species[1]);
+  // The stiffest species present sets the time step.
+  double tr = 1e300;
+  if (m.counts.A > 0) tr = std::min(tr, m.rayleigh_A);
+  if (m.counts.B > 0) tr = std::min(tr, m.rayleigh_B);
+  m.dt = c.run.dt > 0 ? c.run.dt : c.run.dt_fraction * tr;
+  m.d_mean = (m.counts.A * m.species[0].diameter + m.counts.B * m.species[1].diameter) / m.counts.total();
+  if (c.cell.omega == 0) throw std::invalid_argument("cell.omega = 0: the disk must turn to shear the sample");
+  return m;
+}
+
+EngineConfig Model::engine_config() const {
+  EngineConfig e;
+  e.dt = dt;
+  e.skin = skin;
+  e.gravity = {0, 0, -config.cell.gravity};
+  return e;
+}
+
+long Model::steps_for_lambda(double lambda) const {
+  return std::lround(lambda / (std::abs(omega) * dt));
+}
+
+long Model::shear_steps() const { return steps_for_lambda(config.run.lambda_end); }
+
+}  // namespace shz::cli

@@ -1,0 +1,42 @@
+#pragma once
+// Everything a run writes while it runs: timeseries.csv, VTU snapshots with
+// their .pvd, the coarse-graining samples, results.json.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/model.hpp"
+#include "core/data_bundle.hpp"
+#include "engine/engine.hpp"
+#include "io/csv_writer.hpp"
+#include "io/run_directory.hpp"
+#include "io/vtu_writer.hpp"
+
+namespace shz::cli {
+
+void write_resolved_config(const io::RunDirectory& dir, const SimConfig& c);
+
+class RunOutputs {
+ public:
+  RunOutputs(const Model& m, const io::RunDirectory& dir);
+  ~RunOutputs();
+  // Opens the files; on resume drops rows and snapshots newer than t_resume.
+  void start(bool resume, double t_resume);
+  void timeseries_row(const Engine& e, double lambda);
+  void snapshot(const Engine& e, double lambda);
+  // Coarse-graining samples, at fixed shear-phase step numbers.
+  long steps_to_next_sample(long shear_step) const;
+  void maybe_sample(const Engine& e, long shear_step, double lambda);
+  void merge_results(const nlohmann::json& patch);
+  void finish(const Engine& e, double lambda, nlohmann::json results);
+  void save(DataBundle& b) const;
+  void restore(const DataBundle& b);
+
+ private:
+  const Model& m_;
+  const io::RunDirectory& dir_;
+  std::unique_ptr<io::CsvWriter> ts_;
+  std::unique_ptr<io::PvdCollection> pvd_;
+};
+
+}  // namespace shz::cli

@@ -1,0 +1,435 @@
+#include "cli/simulation.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/model.hpp"
+#include "cli/run_outputs.hpp"
+#include "cli/snapshot_builder.hpp"
+#include "core/hash.hpp"
+#include "core/rng.hpp"
+#include "io/bundle_h5.hpp"
+#include "io/config_loader.hpp"
+#include "io/progress.hpp"
+#include "io/run_directory.hpp"
+#include "setup/insertion.hpp"
+#include "setup/preparation.hpp"
+
+namespace shz::cli {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& resume_safe_keys() {
+  static const std::vector<std::string> k = {"run.lambda_end", "run.threads", "checkpoint.interval_s",
+                                             "checkpoint.keep"};
+  return k;
+}
+
+namespace {
+
+std::atomic<int> g_signals{0};
+extern "C" void on_signal(int) {
+  // First signal: finish the current chunk, checkpoint, exit. Second: now.
+  if (g_signals.fetch_add(1) >= 1) _exit(kExitInterrupted);
+}
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_signals = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+enum Phase : int { kSettle = 0, kShear = 1, kDone = 2 };
+
+constexpr double kSettleCheckInterval = 0.01;  // [s] simulated time between settling checks
+constexpr double kSettleTerminalSpeed = 0.1;   // [m/s] see settling_damping_rate
+constexpr long kMaxChunk = 200;                // steps between polls of signals and clocks
+
+// What the driver must remember besides the engine (checkpointed).
+struct DriverState {
+  int phase = kSettle;
+  long shear_start_step = -1;
+  double filling_height = 0;
+  long glued_rotating = 0, glued_still = 0;
+  double settle_time = 0;
+  double wall_seconds = 0;        // all sessions, all phases
+  double shear_wall_seconds = 0;  // all sessions, shear phase only
+  long checkpoint_seq = 0;
+  std::string config_hash;
+
+  void save(DataBundle& b) const {
+    b.i64["driver/ints"] = {phase, shear_start_step, glued_rotating, glued_still, checkpoint_seq};
+    b.f64["driver/doubles"] = {filling_height, settle_time, wall_seconds, shear_wall_seconds};
+    b.attrs["config_hash"] = config_hash;
+  }
+  void load(const DataBundle& b) {
+    const auto& i = b.ints("driver/ints");
+    const auto& d = b.doubles("driver/doubles");
+    if (i.size() < 5 || d.size() < 4) throw std::runtime_error("checkpoint: driver state incomplete");
+    phase = static_cast<int>(i[0]);
+    shear_start_step = i[1];
+    glued_rotating = i[2];
+    glued_still = i[3];
+    checkpoint_seq = i[4];
+    filling_height = d[0];
+    settle_time = d[1];
+    wall_seconds = d[2];
+    shear_wall_seconds = d[3];
+    config_hash = b.attr("config_hash");
+  }
+};
+
+// Hash of the resolved config without the keys that may change on resume.
+std::string physics_hash(const SimConfig& c) {
+  SimConfig k = c;
+  const SimConfig d = io::default_sim_config();
+  k.run.lambda_end = d.run.lambda_end;
+  k.run.threads = d.run.threads;
+  k.checkpoint = d.checkpoint;
+  k.source.clear();
+  Fnv1a h;
+  const std::string t = io::resolved_config_toml(k);
+  h.add(t.data(), t.size());
+  return h.hex();
+}
+
+Engine make_engine(const Model& m, Particles p) {
+  return Engine(std::move(p), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
+}
+
+class Driver {
+ public:
+  Driver(Model model, io::RunDirectory dir, const RunRequest& req)
+      : m_(std::move(model)), dir_(std::move(dir)), req_(req), out_(m_, dir_) {}
+
+  void start_fresh() {
+    Rng rng(m_.config.sample.seed);
+    InsertionResult ins = insert_random(m_.cell, m_.species, m_.counts, m_.config.prepare.insert_packing, rng);
+    engine_ = std::make_unique<Engine>(make_engine(m_, std::move(ins.particles)));
+    engine_->set_damping(settling_damping_rate(m_.config.cell.gravity, kSettleTerminalSpeed));
+    st_.config_hash = physics_hash(m_.config);
+    out_.start(false, 0.0);
+    std::ostringstream os;
+    os << "inserted " << m_.counts.A << " A + " << m_.counts.B << " B particles in a column of "
+       << ins.column_height * 1e3 << " mm; dt = " << m_.dt << " s";
+    log(os.str());
+  }
+
+  // Loads the newest readable checkpoint; returns false if none.
+  bool start_from_checkpoint() {
+    auto list = checkpoint_files();
+    for (auto it = list.rbegin(); it != list.rend(); ++it) {
+      try {
+        DataBundle b = io::read_bundle_h5(*it);
+        DriverState s;
+        s.load(b);
+        if (s.config_hash != physics_hash(m_.config))
+          throw std::runtime_error("checkpoint was written under a different configuration");
+        Engine e = make_engine(m_, Particles{});
+        e.restore(b);
+        engine_ = std::make_unique<Engine>(std::move(e));
+        st_ = s;
+        // A finished run resumed with a larger run.lambda_end shears on.
+        if (st_.phase == kDone && engine_->steps() - st_.shear_start_step < m_.shear_steps()) st_.phase = kShear;
+        out_.restore(b);
+        log("resuming from " + it->string() + " at step " + std::to_string(engine_->steps()));
+        out_.start(true, engine_->time());
+        return true;
+      } catch (const std::exception& ex) {
+        warn("checkpoint " + it->string() + " is unusable (" + ex.what() + "); trying the previous one");
+      }
+    }
+    return false;
+  }
+
+  int loop() {
+    if (req_.threads > 0) omp_set_num_threads(req_.threads);
+    else if (m_.config.run.threads > 0) omp_set_num_threads(m_.config.run.threads);
+    threads_ = omp_get_max_threads();
+    SignalGuard guard;
+    session_start_ = clock();
+    last_checkpoint_ = session_start_;
+    const long n_check = std::max(1L, std::lround(kSettleCheckInterval / m_.dt));
+    const double settle_snap = m_.config.output.settle_snapshot_interval;
+    const long n_settle_snap = settle_snap > 0 ? std::max(1L, std::lround(settle_snap / m_.dt)) : 0;
+    const long n_ts = std::max(1L, m_.steps_for_lambda(m_.config.output.timeseries_interval));
+    const double snap = m_.config.output.snapshot_interval;
+    const long n_snap = snap > 0 ? std::max(1L, m_.steps_for_lambda(snap)) : 0;
+    std::unique_ptr<io::Progress> progress;
+    auto make_progress = [&]() {
+      const bool tty = !req_.quiet && isatty(fileno(stderr));
+      auto sink = [this](const std::string& s) { dir_.log(s); };
+      if (st_.phase == kSettle)
+        progress = std::make_unique<io::Progress>("settle", m_.config.prepare.settle_max_time, tty, sink);
+      else
+        progress = std::make_unique<io::Progress>("shear", m_.config.run.lambda_end, tty, sink);
+    };
+    make_progress();
+    if (engine_->steps() == 0) out_.timeseries_row(*engine_, 0.0);
+
+    while (st_.phase != kDone) {
+      const long phase_start = st_.phase == kSettle ? 0 : st_.shear_start_step;
+      const long ps = engine_->steps() - phase_start;
+      long chunk = kMaxChunk;
+      auto until = [&](long period) { if (period > 0) chunk = std::min(chunk, period - ps % period); };
+      if (st_.phase == kSettle) {
+        until(n_check);
+        until(n_settle_snap);
+      } else {
+        until(n_ts);
+        until(n_snap);
+        chunk = std::min(chunk, m_.shear_steps() - ps);
+        chunk = std::min(chunk, out_.steps_to_next_sample(ps));
+      }
+      const double t0 = clock();
+      if (chunk > 0) engine_->run(chunk);
+      const double t1 = clock();
+      if (st_.phase == kShear) st_.shear_wall_seconds += t1 - t0;
+      const long now = engine_->steps() - phase_start;
+
+      if (st_.phase == kSettle) {
+        if (n_settle_snap > 0 && now % n_settle_snap == 0) out_.snapshot(*engine_, 0.0);
+        if (now % n_check == 0) {
+          if (!healthy()) return kExitFailure;
+          out_.timeseries_row(*engine_, 0.0);
+          const double measure = settling_measure(*engine_, m_.config.cell.gravity);
+          const double t = engine_->time();
+          std::ostringstream ex;
+          ex.precision(2);
+          ex << "KE/(m g d) " << std::scientific << measure;
+          progress->update(t, ex.str());
+          if (t >= m_.config.prepare.settle_min_time && measure < m_.config.prepare.settle_energy) {
+            progress->finish();
+            finish_settling(t);
+            make_progress();
+          } else if (t >= m_.config.prepare.settle_max_time) {
+            progress->finish();
+            std::ostringstream os;
+            os << "settling did not reach prepare.settle_energy = " << m_.config.prepare.settle_energy
+               << " within prepare.settle_max_time = " << m_.config.prepare.settle_max_time
+               << " s (KE/(m g d) = " << measure << "); raise prepare.settle_max_time";
+            return fail(os.str());
+          }
+        }
+      } else {
+        const double lambda = lambda_at(now);
+        out_.maybe_sample(*engine_, now, lambda);
+        if (now % n_ts == 0) {
+          if (!healthy()) return kExitFailure;
+          out_.timeseries_row(*engine_, lambda);
+          progress->update(lambda);
+        }
+        if (n_snap > 0 && now % n_snap == 0) out_.snapshot(*engine_, lambda);
+        if (now >= m_.shear_steps()) {
+          progress->finish();
+          st_.phase = kDone;
+          checkpoint("end of shearing");
+          finish_run();
+          return kExitOk;
+        }
+      }
+      if (g_signals.load() > 0) {
+        if (progress) progress->finish("interrupted");
+        checkpoint("interrupted");
+        std::cerr << "shearzone: interrupted at step " << engine_->steps() << "; checkpoint written. Resume with: "
+                  << "shearzone resume " << dir_.dir() << "\n";
+        log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
+        return kExitInterrupted;
+      }
+      if (clock() - last_checkpoint_ >= m_.config.checkpoint.interval_s) checkpoint("interval");
+    }
+    finish_run();
+    return kExitOk;
+  }
+
+ private:
+  static double clock() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  double lambda_at(long shear_step) const { return std::abs(m_.omega) * m_.dt * static_cast<double>(shear_step); }
+  void log(const std::string& s) { dir_.log(s); }
+  void warn(const std::string& s) {
+    std::cerr << "shearzone: warning: " << s << "\n";
+    dir_.log("warning: " + s);
+  }
+  int fail(const std::string& s) {
+    std::cerr << "shearzone: error: " << s << "\n";
+    dir_.log("error: " + s);
+    return kExitFailure;
+  }
+
+  bool healthy() {
+    const double escape_r = m_.config.cell.outer_radius * 1.5;
+    const double escape_z = 100.0 * m_.config.cell.outer_radius + 1.0;
+    const HealthReport h = engine_->health(m_.config.run.max_overlap, escape_r, escape_z);
+    if (h.ok) return true;
+    const std::string path = dir_.path("checkpoints/diagnostic.h5");
+    try {
+      dir_.ensure_subdir("checkpoints");
+      io::write_bundle_h5(path, bundle());
+    } catch (const std::exception& e) {
+      warn(std::string("could not write the diagnostic checkpoint: ") + e.what());
+    }
+    fail(h.message + "; diagnostic state in " + path);
+    return false;
+  }
+
+  void finish_settling(double t) {
+    st_.settle_time = t;
+    st_.filling_height = measure_filling_height(engine_->particles(), m_.cell, m_.d_mean);
+    GlueResult g{};
+    if (m_.config.cell.floor == FloorType::Rough) g = glue_floor_layer(*engine_, m_.cell, m_.config.prepare.glue_gap);
+    st_.glued_rotating = g.rotating;
+    st_.glued_still = g.still;
+    engine_->set_damping(0.0);
+    m_.cell.set_disk_omega(*engine_, m_.omega);
+    engine_->invalidate();
+    st_.phase = kShear;
+    st_.shear_start_step = engine_->steps();
+    std::ostringstream os;
+    os << "settled after " << t << " s; filling height H = " << st_.filling_height * 1e3 << " mm; glued "
+       << g.rotating << " rotating + " << g.still << " still floor particles";
+    log(os.str());
+    if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
+    out_.merge_results(prep_results());
+    checkpoint("end of preparation");
+  }
+
+  DataBundle bundle() {
+    DataBundle b = engine_->save();
+    st_.wall_seconds = wall_before_ + (clock() - session_start_);
+    st_.save(b);
+    out_.save(b);
+    return b;
+  }
+
+  std::vector<fs::path> checkpoint_files() const {
+    std::vector<fs::path> v;
+    const fs::path d = dir_.path("checkpoints");
+    if (!fs::exists(d)) return v;
+    for (const auto& e : fs::directory_iterator(d)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".h5") v.push_back(e.path());
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+  }
+
+  void checkpoint(const std::string& why) {
+    ++st_.checkpoint_seq;
+    char name[64];
+    std::snprintf(name, sizeof name, "checkpoints/ckpt_%012ld.h5", engine_->steps());
+    dir_.ensure_subdir("checkpoints");
+    io::write_bundle_h5(dir_.path(name), bundle());
+    auto list = checkpoint_files();
+    const std::size_t keep = static_cast<std::size_t>(std::max(1, m_.config.checkpoint.keep));
+    for (std::size_t k = 0; k + keep < list.size(); ++k) fs::remove(list[k]);
+    last_checkpoint_ = clock();
+    log("checkpoint (" + why + ") at step " + std::to_string(engine_->steps()) + ": " + name);
+  }
+
+  nlohmann::json prep_results() const {
+    nlohmann::json j;
+    j["filling_height"] = st_.filling_height;
+    j["settle_time"] = st_.settle_time;
+    j["particles"] = {{"A", m_.counts.A}, {"B", m_.counts.B}, {"total", m_.counts.total()},
+                      {"glued_rotating", st_.glued_rotating}, {"glued_still", st_.glued_still}};
+    j["dt"] = m_.dt;
+    j["rayleigh_time"] = {{"A", m_.rayleigh_A}, {"B", m_.rayleigh_B}};
+    j["cell"] = {{"outer_radius", m_.config.cell.outer_radius}, {"split_radius", m_.config.cell.split_radius},
+                 {"inner_radius", m_.cell.inner_radius}, {"wedge_angle", m_.config.cell.wedge_angle_deg},
+                 {"omega", m_.omega}};
+    j["sample"] = {{"X", m_.config.sample.X}, {"case", material_case_name(m_.config.sample.material_case)},
+                   {"seed", m_.config.sample.seed}};
+    return j;
+  }
+
+  void finish_run() {
+    const long shear_steps = engine_->steps() - st_.shear_start_step;
+    nlohmann::json j = prep_results();
+    j["steps"] = engine_->steps();
+    j["shear_steps"] = shear_steps;
+    j["lambda_end"] = lambda_at(shear_steps);
+    st_.wall_seconds = wall_before_ + (clock() - session_start_);
+    j["wall_seconds"] = st_.wall_seconds;
+    j["shear_wall_seconds"] = st_.shear_wall_seconds;
+    j["particle_steps_per_second"] =
+        st_.shear_wall_seconds > 0 ? static_cast<double>(m_.counts.total()) * shear_steps / st_.shear_wall_seconds : 0.0;
+    j["threads"] = threads_;
+    j["final_state_digest"] = engine_->digest();
+    out_.finish(*engine_, lambda_at(shear_steps), j);
+    std::ostringstream os;
+    os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "
+       << j["particle_steps_per_second"].get<double>() << " particle-steps/s on " << threads_ << " threads";
+    log(os.str());
+    if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
+  }
+
+ public:
+  void set_wall_before() { wall_before_ = st_.wall_seconds; }
+
+ private:
+  Model m_;
+  io::RunDirectory dir_;
+  RunRequest req_;
+  RunOutputs out_;
+  std::unique_ptr<Engine> engine_;
+  DriverState st_;
+  int threads_ = 1;
+  double session_start_ = 0, last_checkpoint_ = 0, wall_before_ = 0;
+};
+
+}  // namespace
+
+int run_simulation(const SimConfig& config, const RunRequest& req) {
+  Model m = build_model(config);  // throws before anything is written
+  io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
+  dir.log("shearzone run; config from " + config.source);
+  write_resolved_config(dir, config);
+  Driver d(std::move(m), std::move(dir), req);
+  d.start_fresh();
+  return d.loop();
+}
+
+int resume_simulation(const std::string& path, const std::vector<std::string>& overrides, const RunRequest& req) {
+  io::RunDirectory dir = io::RunDirectory::open(path);
+  const std::string cfg_path = dir.path("config.toml");
+  if (!fs::exists(cfg_path)) throw std::runtime_error("'" + path + "' holds no config.toml: not a shearzone run");
+  const SimConfig stored = io::load_config_file(cfg_path);
+  const SimConfig wanted = io::load_config_file(cfg_path, overrides);
+  for (const std::string& k : io::config_differences(stored, wanted)) {
+    const auto& safe = resume_safe_keys();
+    if (std::find(safe.begin(), safe.end(), k) == safe.end())
+      throw io::ConfigError("resume: changing '" + k + "' would change the physics of the run; only " +
+                            "run.lambda_end, run.threads, checkpoint.interval_s and checkpoint.keep may change");
+  }
+  Model m = build_model(wanted);
+  Driver d(std::move(m), dir, req);
+  if (!d.start_from_checkpoint()) throw std::runtime_error("no usable checkpoint in '" + path + "/checkpoints'");
+  d.set_wall_before();
+  if (!overrides.empty()) write_resolved_config(dir, wanted);
+  dir.log("shearzone resume");
+  return d.loop();
+}
+
+}  // namespace shz::cli

@@ -1,0 +1,57 @@
+#pragma once
+// Uniform cell grid over a bounding box, used for the Verlet-list build and
+// for sorting particles by cell (memory locality).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace shz {
+
+struct CellGrid {
+  Vec3 lo;
+  double size = 1;
+  int nx = 1, ny = 1, nz = 1;
+
+  static CellGrid around(const std::vector<Vec3>& pts, double cell_size) {
+    CellGrid g;
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& p : pts) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    if (pts.empty()) lo = hi = Vec3{};
+    g.size = cell_size;
+    // Cap the number of cells (a far-flung particle must not allocate the world);
+    // a coarser grid is still correct, only slower.
+    for (;;) {
+      g.nx = std::max(1, static_cast<int>((hi.x - lo.x) / g.size) + 1);
+      g.ny = std::max(1, static_cast<int>((hi.y - lo.y) / g.size) + 1);
+      g.nz = std::max(1, static_cast<int>((hi.z - lo.z) / g.size) + 1);
+      if (static_cast<double>(g.nx) * g.ny * g.nz <= 8.0e6) break;
+      g.size *= 2;
+    }
+    g.lo = lo;
+    return g;
+  }
+  int cx(double v) const { return std::clamp(static_cast<int>((v - lo.x) / size), 0, nx - 1); }
+  int cy(double v) const { return std::clamp(static_cast<int>((v - lo.y) / size), 0, ny - 1); }
+  int cz(double v) const { return std::clamp(static_cast<int>((v - lo.z) / size), 0, nz - 1); }
+  std::int32_t index(const Vec3& p) const { return (cz(p.z) * ny + cy(p.y)) * nx + cx(p.x); }
+  std::int32_t count() const { return nx * ny * nz; }
+
+  // Counting sort of items by cell: start[c]..start[c+1] index into `items`.
+  void bin(const std::vector<Vec3>& pts, std::vector<std::int32_t>& start, std::vector<std::int32_t>& items) const {
+    start.assign(count() + 1, 0);
+    std::vector<std::int32_t> cell(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) { cell[i] = index(pts[i]); ++start[cell[i] + 1]; }
+    for (std::int32_t c = 0; c < count(); ++c) start[c + 1] += start[c];
+    items.resize(pts.size());
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i) items[fill[cell[i]]++] = static_cast<std::int32_t>(i);
+  }
+};
+
+}  // namespace shz

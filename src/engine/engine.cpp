@@ -1,0 +1,523 @@
+#include "engine/engine.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "contact/contact_law.hpp"
+#include "core/hash.hpp"
+#include "engine/cell_grid.hpp"
+
+namespace shz {
+
+namespace {
+constexpr std::uint8_t kFree = static_cast<std::uint8_t>(Motion::Free);
+constexpr std::uint8_t kGluedRot = static_cast<std::uint8_t>(Motion::GluedRotating);
+
+std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
+  return (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(ib);
+}
+
+inline WallTouch touch_wall(const WallSet& ws, int wi, const Vec3& x, double R) {
+  const int nf = static_cast<int>(ws.floors.size());
+  return wi < nf ? ws.floors[wi].touch(x, R) : ws.cylinders[wi - nf].touch(x, R);
+}
+
+// Whether the wall point belongs to the rotating disk assembly (for the torque).
+inline bool wall_rotates(const WallSet& ws, int wi, const Vec3& point) {
+  const int nf = static_cast<int>(ws.floors.size());
+  if (wi < nf) {
+    const FloorPlane& fl = ws.floors[wi];
+    const double r2 = point.x * point.x + point.y * point.y;
+    return (r2 < fl.split_radius * fl.split_radius ? fl.omega_inner : fl.omega_outer) != 0.0;
+  }
+  return ws.cylinders[wi - nf].omega != 0.0;
+}
+}  // namespace
+
+Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
+    : p_(std::move(particles)), walls_(std::move(walls)), wedge_(wedge), table_(std::move(table)), cfg_(cfg) {
+  if (walls_.count() > kMaxWalls) throw std::invalid_argument("engine: too many walls");
+  rot_plus_ = wedge_.rotation(+1);
+  rot_minus_ = wedge_.rotation(-1);
+}
+
+void Engine::ensure_forces() {
+  if (have_forces_) return;
+  if (need_rebuild_) rebuild();
+  compute_pair_forces();
+  // Forces only: zero-length kick.
+  const double dt = cfg_.dt;
+  cfg_.dt = 0;
+  gather_and_kick();
+  cfg_.dt = dt;
+  have_forces_ = true;
+}
+
+void Engine::step() {
+  ensure_forces();
+  const double dt = cfg_.dt;
+  const double h = 0.5 * dt;
+  const long n = static_cast<long>(p_.size());
+  const RotZ spin = RotZ::angle(glued_omega_ * dt);
+  const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (long i = 0; i < n; ++i) {
+    const std::uint8_t m = p_.motion[i];
+    if (m == kFree) {
+      p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+      p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
+      p_.x[i] += dt * p_.v[i];
+    } else if (m == kGluedRot) {
+      p_.x[i] = spin(p_.x[i]);
+      p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
+      p_.w[i] = {0, 0, glued_omega_};
+    }
+    const double d2 = norm2(p_.x[i] - x_ref_[i]);
+    if (d2 > max_d2) max_d2 = d2;
+  }
+  if (max_d2 > half_skin2 || need_rebuild_) rebuild();
+  compute_pair_forces();
+  gather_and_kick();
+  ++steps_;
+  time_ = static_cast<double>(steps_) * dt;
+}
+
+void Engine::rebuild() {
+  const std::size_t n = p_.size();
+  // 1. Wrap into the wedge; everything vectorial turns with the particle.
+  std::vector<std::int8_t> wrap(n, 0);
+  if (wedge_.periodic()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const int k = wedge_.wrap_count(p_.x[i]);
+      if (k == 0) continue;
+      const RotZ r = wedge_.rotation(k);
+      p_.x[i] = r(p_.x[i]);
+      p_.v[i] = r(p_.v[i]);
+      p_.w[i] = r(p_.w[i]);
+      p_.f[i] = r(p_.f[i]);
+      p_.t[i] = r(p_.t[i]);
+      for (auto& hw : p_.wall_history) hw[i] = r(hw[i]);
+      wrap[i] = static_cast<std::int8_t>(k);
+    }
+  }
+  // 2. Keep the histories of touching pairs, keyed by persistent ids.
+  std::vector<std::pair<std::uint64_t, Vec3>> old;
+  old.reserve(pairs_.size());
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    if (pairs_.history[q] == Vec3{}) continue;
+    const int a = pairs_.a[q];
+    const RotZ r = wedge_.rotation(wrap[a]);
+    old.emplace_back(pair_key(p_.id[a], p_.id[pairs_.b[q]]), r(pairs_.history[q]));
+  }
+  std::sort(old.begin(), old.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+
+  double r_max = 0;
+  for (double R : p_.radius) r_max = std::max(r_max, R);
+  const double cut_cell = 2 * r_max + cfg_.skin;
+
+  // 3. Re-sort particles by cell now and then, for memory locality.
+  if (rebuilds_ % std::max(1, cfg_.sort_every) == 0) {
+    const CellGrid g = CellGrid::around(p_.x, cut_cell);
+    std::vector<std::int32_t> start, order;
+    g.bin(p_.x, start, order);
+    p_.permute(order);
+  }
+
+  // 4. Periodic images of particles near the wedge faces.
+  std::vector<Vec3> pos(p_.x);
+  std::vector<std::int32_t> src(n);
+  std::vector<std::int8_t> img(n, 0);
+  for (std::size_t i = 0; i < n; ++i) src[i] = static_cast<std::int32_t>(i);
+  if (wedge_.periodic()) {
+    const double c = std::cos(wedge_.angle), s = std::sin(wedge_.angle);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = p_.x[i];
+      const double d0 = x.y;                 // distance to the face theta = 0
+      const double d1 = s * x.x - c * x.y;   // distance to the face theta = alpha
+      const double r2 = x.x * x.x + x.y * x.y;
+      if (d0 < cut_cell || r2 < cut_cell * cut_cell) { pos.push_back(rot_plus_(x)); src.push_back(i); img.push_back(1); }
+      if (d1 < cut_cell || r2 < cut_cell * cut_cell) { pos.push_back(rot_minus_(x)); src.push_back(i); img.push_back(-1); }
+    }
+  }
+  const CellGrid g = CellGrid::around(pos, cut_cell);
+  std::vector<std::int32_t> start, items;
+  g.bin(pos, start, items);
+
+  // 5. Candidate pairs, per particle in index order; per-thread buffers over
+  // contiguous chunks concatenate to the same list for any thread count.
+  const int nth = omp_get_max_threads();
+  std::vector<std::vector<std::int32_t>> buf_a(nth), buf_b(nth);
+  std::vector<std::vector<std::int8_t>> buf_k(nth);
+  const long ln = static_cast<long>(n);
+#pragma omp parallel num_threads(nth)
+  {
+    const int tid = omp_get_thread_num();
+    const int tn = omp_get_num_threads();
+    const long lo = ln * tid / tn, hi = ln * (tid + 1) / tn;
+    auto& ba = buf_a[tid];
+    auto& bb = buf_b[tid];
+    auto& bk = buf_k[tid];
+    for (long i = lo; i < hi; ++i) {
+      const Vec3 xi = p_.x[i];
+      const int cx = g.cx(xi.x), cy = g.cy(xi.y), cz = g.cz(xi.z);
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= g.nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = cy + dy;
+          if (y < 0 || y >= g.ny) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = cx + dx;
+            if (x < 0 || x >= g.nx) continue;
+            const int c = (z * g.ny + y) * g.nx + x;
+            for (int s = start[c]; s < start[c + 1]; ++s) {
+              const int e = items[s];
+              const int j = src[e];
+              if (img[e] == 0) {
+                if (j <= i) continue;
+              } else if (j == i || p_.id[i] > p_.id[j]) {
+                continue;
+              }
+              if (p_.motion[i] != kFree && p_.motion[j] != kFree) continue;
+              const double rc = p_.radius[i] + p_.radius[j] + cfg_.skin;
+              if (norm2(pos[e] - xi) > rc * rc) continue;
+              // a = smaller id (history frame), b = partner.
+              if (img[e] == 0 && p_.id[i] > p_.id[j]) {
+                ba.push_back(j); bb.push_back(static_cast<std::int32_t>(i)); bk.push_back(0);
+              } else {
+                ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(j); bk.push_back(img[e]);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  PairList np;
+  for (int t = 0; t < nth; ++t) {
+    np.a.insert(np.a.end(), buf_a[t].begin(), buf_a[t].end());
+    np.b.insert(np.b.end(), buf_b[t].begin(), buf_b[t].end());
+    np.image.insert(np.image.end(), buf_k[t].begin(), buf_k[t].end());
+  }
+  // 6. Carry histories over.
+  np.history.assign(np.a.size(), Vec3{});
+  if (!old.empty()) {
+    for (std::size_t q = 0; q < np.a.size(); ++q) {
+      const std::uint64_t key = pair_key(p_.id[np.a[q]], p_.id[np.b[q]]);
+      auto it = std::lower_bound(old.begin(), old.end(), key, [](const auto& u, std::uint64_t k) { return u.first < k; });
+      if (it != old.end() && it->first == key) np.history[q] = it->second;
+    }
+  }
+  np.resize_results();
+  np.build_gather(n);
+  pairs_ = std::move(np);
+  x_ref_ = p_.x;
+  disk_torque_.assign(n, 0.0);
+  for (auto& wf : wall_force_) wf.assign(n, Vec3{});
+  ++rebuilds_;
+  need_rebuild_ = false;
+}
+
+void Engine::compute_pair_forces() {
+  const long np = static_cast<long>(pairs_.size());
+  const double dt = cfg_.dt;
+  const int ns = table_.size();
+#pragma omp parallel for schedule(static)
+  for (long q = 0; q < np; ++q) {
+    const int a = pairs_.a[q], b = pairs_.b[q];
+    SphereState sa{p_.x[a], p_.v[a], p_.w[a], p_.radius[a]};
+    SphereState sb{p_.x[b], p_.v[b], p_.w[b], p_.radius[b]};
+    const int k = pairs_.image[q];
+    if (k != 0) {
+      const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
+      sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
+    }
+    const PairParams& pp = table_.pair(p_.species[a], p_.species[b]);
+    (void)ns;
+    const PairContactResult res = sphere_contact(sa, sb, pp, pairs_.history[q], dt);
+    pairs_.overlap[q] = res.xi;
+    if (res.xi <= 0) {
+      pairs_.force[q] = {};
+      pairs_.torque_a[q] = {};
+      pairs_.torque_b[q] = {};
+      pairs_.history[q] = {};
+    } else {
+      pairs_.force[q] = res.c.force;
+      pairs_.torque_a[q] = res.torque_i;
+      pairs_.torque_b[q] = res.torque_j;
+      pairs_.history[q] = res.c.history;
+    }
+  }
+}
+
+void Engine::gather_and_kick() {
+  const long n = static_cast<long>(p_.size());
+  const double dt = cfg_.dt;
+  const double h = 0.5 * dt;
+  const int nw = walls_.count();
+  const Vec3 g = cfg_.gravity;
+  const double damp = cfg_.damping;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    Vec3 f{}, t{};
+    for (int e = pairs_.offset[i]; e < pairs_.offset[i + 1]; ++e) {
+      const int code = pairs_.entry[e];
+      const int q = code >> 1;
+      if ((code & 1) == 0) {
+        f += pairs_.force[q];
+        t += pairs_.torque_a[q];
+      } else {
+        const int k = pairs_.image[q];
+        if (k == 0) {
+          f -= pairs_.force[q];
+          t += pairs_.torque_b[q];
+        } else {
+          const RotZ& back = k > 0 ? rot_minus_ : rot_plus_;
+          f -= back(pairs_.force[q]);
+          t += back(pairs_.torque_b[q]);
+        }
+      }
+    }
+    const std::uint8_t m = p_.motion[i];
+    double disk_tz = 0;
+    if (m == kFree) {
+      const SphereState s{p_.x[i], p_.v[i], p_.w[i], p_.radius[i]};
+      const PairParams& wp = table_.wall(p_.species[i]);
+      for (int wi = 0; wi < nw; ++wi) {
+        const WallTouch wt = touch_wall(walls_, wi, s.x, s.R);
+        if (wt.xi <= 0) {
+          p_.wall_history[wi][i] = {};
+          wall_force_[wi][i] = {};
+          continue;
+        }
+        const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], dt);
+        p_.wall_history[wi][i] = r.c.history;
+        wall_force_[wi][i] = r.c.force;
+        f += r.c.force;
+        t += r.torque;
+        if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
+      }
+      f += p_.mass[i] * g;
+      if (damp != 0) f -= (damp * p_.mass[i]) * p_.v[i];
+      p_.f[i] = f;
+      p_.t[i] = t;
+      p_.v[i] += (h * p_.inv_mass[i]) * f;
+      p_.w[i] += (h * p_.inv_inertia[i]) * t;
+    } else {
+      // Glued particles move rigidly; what the free ones push on them is the
+      // load on the disk (rotating group) or on the still floor.
+      if (m == kGluedRot) disk_tz = cross(p_.x[i], f).z + t.z;
+      p_.f[i] = f;
+      p_.t[i] = t;
+    }
+    disk_torque_[i] = disk_tz;
+  }
+}
+
+EngineStats Engine::stats() const {
+  EngineStats s;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    s.disk_torque += disk_torque_.empty() ? 0.0 : disk_torque_[i];
+    if (p_.motion[i] != kFree) continue;
+    ++s.free_particles;
+    s.kinetic_energy += 0.5 * p_.mass[i] * norm2(p_.v[i]) + 0.5 * norm2(p_.w[i]) / p_.inv_inertia[i];
+    for (int wi = 0; wi < walls_.count(); ++wi) {
+      const WallTouch wt = touch_wall(walls_, wi, p_.x[i], p_.radius[i]);
+      if (wt.xi > 0) {
+        ++s.contacts;
+        s.max_overlap_over_d = std::max(s.max_overlap_over_d, wt.xi / (2 * p_.radius[i]));
+      }
+    }
+  }
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    if (pairs_.overlap[q] <= 0) continue;
+    ++s.contacts;
+    const double d = 2 * std::min(p_.radius[pairs_.a[q]], p_.radius[pairs_.b[q]]);
+    s.max_overlap_over_d = std::max(s.max_overlap_over_d, pairs_.overlap[q] / d);
+  }
+  return s;
+}
+
+namespace {
+template <class V> std::size_t bytes_of(const V& v) { return v.capacity() * sizeof(typename V::value_type); }
+}  // namespace
+
+std::size_t Engine::memory_bytes() const {
+  std::size_t b = bytes_of(p_.id) + bytes_of(p_.species) + bytes_of(p_.motion) + bytes_of(p_.radius) +
+                  bytes_of(p_.mass) + bytes_of(p_.inv_mass) + bytes_of(p_.inv_inertia) + bytes_of(p_.x) +
+                  bytes_of(p_.v) + bytes_of(p_.w) + bytes_of(p_.f) + bytes_of(p_.t) + bytes_of(x_ref_) +
+                  bytes_of(disk_torque_);
+  for (const auto& h : p_.wall_history) b += bytes_of(h);
+  for (const auto& h : wall_force_) b += bytes_of(h);
+  b += bytes_of(pairs_.a) + bytes_of(pairs_.b) + bytes_of(pairs_.image) + bytes_of(pairs_.history) +
+       bytes_of(pairs_.force) + bytes_of(pairs_.torque_a) + bytes_of(pairs_.torque_b) + bytes_of(pairs_.overlap) +
+       bytes_of(pairs_.offset) + bytes_of(pairs_.entry);
+  return b;
+}
+
+HealthReport Engine::health(double max_overlap_over_d, double escape_radius, double escape_z) const {
+  HealthReport h;
+  auto fail = [&](std::size_t i, const std::string& what) {
+    std::ostringstream os;
+    os.precision(6);
+    os << what << " for particle id " << p_.id[i] << " at t = " << time_ << " s (step " << steps_ << "), position ("
+       << p_.x[i].x << ", " << p_.x[i].y << ", " << p_.x[i].z << ") m";
+    h.ok = false;
+    h.message = os.str();
+    h.particle_id = p_.id[i];
+  };
+  for (std::size_t i = 0; i < p_.size() && h.ok; ++i) {
+    const Vec3 &x = p_.x[i], &v = p_.v[i], &w = p_.w[i];
+    if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z)) {
+      fail(i, "non-finite position/velocity (likely cause: time step too large for the stiffness)");
+    } else if (p_.motion[i] == kFree &&
+               (x.x * x.x + x.y * x.y > escape_radius * escape_radius || x.z < -escape_z * 0.1 || x.z > escape_z)) {
+      fail(i, "particle escaped the cell (likely cause: time step too large, or overlapping insertion)");
+    }
+  }
+  for (std::size_t q = 0; q < pairs_.size() && h.ok; ++q) {
+    const int a = pairs_.a[q], b = pairs_.b[q];
+    const double d = 2 * std::min(p_.radius[a], p_.radius[b]);
+    if (pairs_.overlap[q] > max_overlap_over_d * d) {
+      std::ostringstream os;
+      os << "overlap " << pairs_.overlap[q] / d << " d between particles " << p_.id[a] << " and " << p_.id[b]
+         << " exceeds the limit " << max_overlap_over_d
+         << " d (likely cause: time step too large or particles too soft for the load)";
+      fail(a, os.str());
+    }
+  }
+  return h;
+}
+
+std::string Engine::digest() const {
+  const std::size_t n = p_.size();
+  std::vector<std::int32_t> by_id(n);
+  for (std::size_t i = 0; i < n; ++i) by_id[i] = static_cast<std::int32_t>(i);
+  std::sort(by_id.begin(), by_id.end(), [&](int u, int v) { return p_.id[u] < p_.id[v]; });
+  // Positions are hashed in a canonical frame: a particle's wedge wrap depends
+  // only on where it is, so the lab-frame state is already canonical.
+  Fnv1a h;
+  h.add_value(steps_);
+  for (int i : by_id) {
+    h.add_value(p_.id[i]);
+    h.add_value(p_.x[i]); h.add_value(p_.v[i]); h.add_value(p_.w[i]);
+    for (int wi = 0; wi < walls_.count(); ++wi) h.add_value(p_.wall_history[wi][i]);
+  }
+  std::vector<std::pair<std::uint64_t, Vec3>> hist;
+  for (std::size_t q = 0; q < pairs_.size(); ++q)
+    if (!(pairs_.history[q] == Vec3{})) hist.emplace_back(pair_key(p_.id[pairs_.a[q]], p_.id[pairs_.b[q]]), pairs_.history[q]);
+  std::sort(hist.begin(), hist.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+  for (const auto& [k, v] : hist) { h.add_value(k); h.add_value(v); }
+  return h.hex();
+}
+
+namespace {
+void put_vec3(DataBundle& b, const std::string& name, const std::vector<Vec3>& v) {
+  auto& d = b.f64[name];
+  d.resize(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) { d[3 * i] = v[i].x; d[3 * i + 1] = v[i].y; d[3 * i + 2] = v[i].z; }
+}
+std::vector<Vec3> get_vec3(const DataBundle& b, const std::string& name) {
+  const auto& d = b.doubles(name);
+  std::vector<Vec3> v(d.size() / 3);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return v;
+}
+template <class T, class U>
+std::vector<T> cast_vec(const std::vector<U>& u) { return std::vector<T>(u.begin(), u.end()); }
+}  // namespace
+
+DataBundle Engine::save() const {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  DataBundle b;
+  b.i64["engine/id"] = p_.id;
+  b.i64["engine/species"] = cast_vec<std::int64_t>(p_.species);
+  b.u8["engine/motion"] = p_.motion;
+  b.f64["engine/radius"] = p_.radius;
+  b.f64["engine/mass"] = p_.mass;
+  b.f64["engine/inv_mass"] = p_.inv_mass;
+  b.f64["engine/inv_inertia"] = p_.inv_inertia;
+  put_vec3(b, "engine/x", p_.x);
+  put_vec3(b, "engine/v", p_.v);
+  put_vec3(b, "engine/w", p_.w);
+  put_vec3(b, "engine/f", p_.f);
+  put_vec3(b, "engine/t", p_.t);
+  for (int wi = 0; wi < kMaxWalls; ++wi) put_vec3(b, "engine/wall_history_" + std::to_string(wi), p_.wall_history[wi]);
+  put_vec3(b, "engine/x_ref", x_ref_);
+  b.i64["engine/pair_a"] = cast_vec<std::int64_t>(pairs_.a);
+  b.i64["engine/pair_b"] = cast_vec<std::int64_t>(pairs_.b);
+  b.i64["engine/pair_image"] = cast_vec<std::int64_t>(pairs_.image);
+  put_vec3(b, "engine/pair_history", pairs_.history);
+  put_vec3(b, "engine/pair_force", pairs_.force);
+  put_vec3(b, "engine/pair_torque_a", pairs_.torque_a);
+  put_vec3(b, "engine/pair_torque_b", pairs_.torque_b);
+  b.f64["engine/pair_overlap"] = pairs_.overlap;
+  b.f64["engine/disk_torque"] = disk_torque_;
+  for (int wi = 0; wi < kMaxWalls; ++wi) put_vec3(b, "engine/wall_force_" + std::to_string(wi), wall_force_[wi]);
+  std::vector<double> walls;
+  for (const auto& fl : walls_.floors) { walls.push_back(fl.omega_inner); walls.push_back(fl.omega_outer); }
+  for (const auto& c : walls_.cylinders) walls.push_back(c.omega);
+  b.f64["engine/wall_omega"] = walls;
+  b.f64["engine/scalars"] = {glued_omega_, time_, cfg_.damping, cfg_.dt};
+  b.i64["engine/counters"] = {steps_, rebuilds_, need_rebuild_ ? 1 : 0, have_forces_ ? 1 : 0};
+  return b;
+}
+
+void Engine::restore(const DataBundle& b) {
+  Particles p;
+  p.id = b.ints("engine/id");
+  p.species = cast_vec<std::int32_t>(b.ints("engine/species"));
+  p.motion = b.bytes("engine/motion");
+  p.radius = b.doubles("engine/radius");
+  p.mass = b.doubles("engine/mass");
+  p.inv_mass = b.doubles("engine/inv_mass");
+  p.inv_inertia = b.doubles("engine/inv_inertia");
+  p.x = get_vec3(b, "engine/x");
+  p.v = get_vec3(b, "engine/v");
+  p.w = get_vec3(b, "engine/w");
+  p.f = get_vec3(b, "engine/f");
+  p.t = get_vec3(b, "engine/t");
+  for (int wi = 0; wi < kMaxWalls; ++wi) p.wall_history[wi] = get_vec3(b, "engine/wall_history_" + std::to_string(wi));
+  const std::size_t n = p.id.size();
+  if (p.x.size() != n || p.radius.size() != n || p.motion.size() != n)
+    throw std::runtime_error("engine state: inconsistent particle arrays");
+  p_ = std::move(p);
+  x_ref_ = get_vec3(b, "engine/x_ref");
+  PairList pl;
+  pl.a = cast_vec<std::int32_t>(b.ints("engine/pair_a"));
+  pl.b = cast_vec<std::int32_t>(b.ints("engine/pair_b"));
+  pl.image = cast_vec<std::int8_t>(b.ints("engine/pair_image"));
+  pl.history = get_vec3(b, "engine/pair_history");
+  pl.force = get_vec3(b, "engine/pair_force");
+  pl.torque_a = get_vec3(b, "engine/pair_torque_a");
+  pl.torque_b = get_vec3(b, "engine/pair_torque_b");
+  pl.overlap = b.doubles("engine/pair_overlap");
+  for (std::size_t q = 0; q < pl.a.size(); ++q)
+    if (pl.a[q] < 0 || pl.b[q] < 0 || static_cast<std::size_t>(pl.a[q]) >= n || static_cast<std::size_t>(pl.b[q]) >= n)
+      throw std::runtime_error("engine state: pair index out of range");
+  pl.build_gather(n);
+  pairs_ = std::move(pl);
+  disk_torque_ = b.doubles("engine/disk_torque");
+  for (int wi = 0; wi < kMaxWalls; ++wi) wall_force_[wi] = get_vec3(b, "engine/wall_force_" + std::to_string(wi));
+  const auto& wo = b.doubles("engine/wall_omega");
+  std::size_t k = 0;
+  for (auto& fl : walls_.floors) { fl.omega_inner = wo.at(k++); fl.omega_outer = wo.at(k++); }
+  for (auto& c : walls_.cylinders) c.omega = wo.at(k++);
+  const auto& sc = b.doubles("engine/scalars");
+  glued_omega_ = sc.at(0);
+  time_ = sc.at(1);
+  cfg_.damping = sc.at(2);
+  cfg_.dt = sc.at(3);
+  const auto& ct = b.ints("engine/counters");
+  steps_ = ct.at(0);
+  rebuilds_ = ct.at(1);
+  need_rebuild_ = ct.at(2) != 0;
+  have_forces_ = ct.at(3) != 0;
+}
+
+}  // namespace shz

@@ -1,0 +1,123 @@
+#pragma once
+// The DEM engine: velocity-Verlet integration of translation and rotation,
+// Verlet pair list with displacement-triggered rebuilds, periodic wedge,
+// walls, glued (prescribed-motion) particles. It knows nothing about shear
+// cells: a driver hands it walls, a wedge and the disk's angular velocity.
+#include <optional>
+#include <string>
+
+#include "contact/pair_params.hpp"
+#include "core/data_bundle.hpp"
+#include "engine/pair_list.hpp"
+#include "engine/particles.hpp"
+#include "geometry/walls.hpp"
+#include "geometry/wedge.hpp"
+
+namespace shz {
+
+struct EngineConfig {
+  double dt = 1e-5;
+  double skin = 3e-4;          // Verlet skin [m]
+  Vec3 gravity{0, 0, -9.81};
+  double damping = 0;          // background viscous damping rate [1/s] (preparation only)
+  int sort_every = 20;         // re-sort particles by cell every this many rebuilds
+};
+
+struct EngineStats {
+  double kinetic_energy = 0;   // translational + rotational, free particles
+  long contacts = 0;           // particle-particle + particle-wall contacts with xi > 0
+  double max_overlap_over_d = 0;  // max xi / (2 R_min of the pair)
+  double disk_torque = 0;      // z-torque exerted by the material on everything rotating with the disk
+  long free_particles = 0;
+};
+
+struct HealthReport {
+  bool ok = true;
+  std::string message;
+  std::int64_t particle_id = -1;
+};
+
+class Engine {
+ public:
+  Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg);
+
+  void step();
+  void run(long n) { for (long k = 0; k < n; ++k) step(); }
+
+  // Driver controls.
+  WallSet& walls() { return walls_; }
+  void set_glued_omega(double om) { glued_omega_ = om; }
+  double glued_omega() const { return glued_omega_; }
+  void set_damping(double d) { cfg_.damping = d; }
+  // Changes to particles (e.g. gluing) must be followed by invalidate().
+  Particles& particles_mut() { return p_; }
+  void invalidate() { need_rebuild_ = true; }
+
+  const Particles& particles() const { return p_; }
+  const PairList& pairs() const { return pairs_; }
+  const Wedge& wedge() const { return wedge_; }
+  const EngineConfig& config() const { return cfg_; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  long rebuilds() const { return rebuilds_; }
+
+  EngineStats stats() const;
+  std::size_t memory_bytes() const;  // heap held by particle, pair and scratch arrays
+  HealthReport health(double max_overlap_over_d, double escape_radius, double escape_z) const;
+  std::string digest() const;  // hash of x, v, w and all contact histories, in id order
+
+  // Full state, bit-exact: restoring it continues the identical trajectory.
+  DataBundle save() const;
+  void restore(const DataBundle& b);
+
+  // Contacts of the last step (for analysis): force on a, branch ends.
+  template <class F> void for_each_contact(F&& f) const;
+
+ private:
+  void rebuild();
+  void compute_pair_forces();
+  void gather_and_kick();
+  void ensure_forces();
+
+  Particles p_;
+  WallSet walls_;
+  Wedge wedge_;
+  PairTable table_;
+  EngineConfig cfg_;
+  PairList pairs_;
+  std::vector<Vec3> x_ref_;
+  std::vector<double> disk_torque_;   // per particle, last step
+  std::array<std::vector<Vec3>, kMaxWalls> wall_force_;  // per wall and particle, last step (analysis)
+  RotZ rot_plus_, rot_minus_;
+  double glued_omega_ = 0;
+  double time_ = 0;
+  long steps_ = 0;
+  long rebuilds_ = 0;
+  bool need_rebuild_ = true;
+  bool have_forces_ = false;
+};
+
+// Calls f(i, j, force_on_i, a_point, b_point) for every touching pair (j = index
+// of the partner, b = its image position) and f(i, -1, force, centre, contact
+// point) for every wall contact.
+template <class F>
+void Engine::for_each_contact(F&& f) const {
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    if (pairs_.overlap[q] <= 0) continue;
+    const int a = pairs_.a[q], b = pairs_.b[q];
+    const RotZ r = wedge_.rotation(pairs_.image[q]);
+    f(a, b, pairs_.force[q], p_.x[a], r(p_.x[b]));
+  }
+  const int nf = static_cast<int>(walls_.floors.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
+    for (int wi = 0; wi < walls_.count(); ++wi) {
+      const WallTouch t = wi < nf ? walls_.floors[wi].touch(p_.x[i], p_.radius[i])
+                                  : walls_.cylinders[wi - nf].touch(p_.x[i], p_.radius[i]);
+      if (t.xi <= 0) continue;
+      f(static_cast<int>(i), -1, wall_force_[wi][i], p_.x[i], t.point);
+    }
+  }
+}
+
+}  // namespace shz

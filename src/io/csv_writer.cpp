@@ -1,0 +1,144 @@
+#include "io/csv_writer.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
+
+namespace shz::io {
+namespace {
+
+std::string join_header(const std::vector<std::string>& cols) {
+  std::string h;
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (i) h += ',';
+    h += cols[i];
+  }
+  return h;
+}
+
+std::string errno_text() { return std::strerror(errno); }
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "': " + errno_text());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read '" + path + "'");
+  return ss.str();
+}
+
+}  // namespace
+
+CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, Mode mode)
+    : path_(path), columns_(std::move(columns)) {
+  if (columns_.empty()) throw std::runtime_error("csv '" + path_ + "': no columns");
+  for (const auto& c : columns_)
+    if (c.find_first_of(",\n\r\"") != std::string::npos)
+      throw std::runtime_error("csv '" + path_ + "': column name '" + c +
+                               "' contains a comma, quote or newline");
+  const std::string header = join_header(columns_);
+  std::error_code ec;
+  if (mode == Mode::append && std::filesystem::exists(path_, ec)) {
+    const std::string content = read_all(path_);
+    if (!content.empty()) {
+      const auto nl = content.find('\n');
+      std::string existing = content.substr(0, nl);
+      if (!existing.empty() && existing.back() == '\r') existing.pop_back();
+      if (existing != header)
+        throw std::runtime_error("csv '" + path_ + "': existing header '" + existing +
+                                 "' differs from '" + header + "'");
+      // A torn final line (crash mid-row) would glue onto the next row;
+      // truncate_rows_after removes it, here we only refuse to make it worse.
+      if (content.back() != '\n')
+        throw std::runtime_error("csv '" + path_ +
+                                 "': last line is incomplete (call truncate_rows_after first)");
+      f_ = std::fopen(path_.c_str(), "a");
+      if (!f_) throw std::runtime_error("cannot open '" + path_ + "': " + errno_text());
+      return;
+    }
+  }
+  f_ = std::fopen(path_.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot create '" + path_ + "': " + errno_text());
+  if (std::fprintf(f_, "%s\n", header.c_str()) < 0 || std::fflush(f_) != 0) {
+    const std::string why = errno_text();
+    std::fclose(f_);
+    f_ = nullptr;
+    throw std::runtime_error("cannot write '" + path_ + "': " + why);
+  }
+}
+
+CsvWriter::~CsvWriter() {
+  if (f_) std::fclose(f_);
+}
+
+CsvWriter::CsvWriter(CsvWriter&& o) noexcept
+    : path_(std::move(o.path_)), columns_(std::move(o.columns_)), f_(o.f_) {
+  o.f_ = nullptr;
+}
+
+CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
+  if (this != &o) {
+    if (f_) std::fclose(f_);
+    path_ = std::move(o.path_);
+    columns_ = std::move(o.columns_);
+    f_ = o.f_;
+    o.f_ = nullptr;
+  }
+  return *this;
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  if (!f_) throw std::runtime_error("csv '" + path_ + "': writer is closed");
+  if (values.size() != columns_.size())
+    throw std::runtime_error("csv '" + path_ + "': row has " + std::to_string(values.size()) +
+                             " values, header has " + std::to_string(columns_.size()));
+  // Format the whole line first so a failing write never leaves half a row
+  // in the buffer that a later row would complete.
+  std::string line;
+  char b[32];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) line += ',';
+    std::snprintf(b, sizeof b, "%.10g", values[i]);
+    line += b;
+  }
+  line += '\n';
+  if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0)
+    throw std::runtime_error("cannot write '" + path_ + "': " + errno_text());
+}
+
+std::size_t CsvWriter::truncate_rows_after(const std::string& path, double column0_max) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return 0;
+  const std::string content = read_all(path);
+  std::string out;
+  std::size_t kept = 0, pos = 0;
+  bool header = true;
+  while (pos < content.size()) {
+    const auto nl = content.find('\n', pos);
+    if (nl == std::string::npos) break;  // torn last line
+    const std::string line = content.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (header) {
+      out += line + '\n';
+      header = false;
+      continue;
+    }
+    const std::string first = line.substr(0, line.find(','));
+    char* end = nullptr;
+    const double v = std::strtod(first.c_str(), &end);
+    // An unparsable first column is damage, not data: stop there as well.
+    if (first.empty() || end == first.c_str() || !(v <= column0_max)) break;
+    out += line + '\n';
+    ++kept;
+  }
+  write_file_atomic(path, out);
+  return kept;
+}
+
+}  // namespace shz::io

@@ -1,0 +1,68 @@
+#include "setup/preparation.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace shz {
+
+double settling_damping_rate(double gravity, double terminal_speed) { return gravity / terminal_speed; }
+
+double settling_measure(const Engine& e, double gravity) {
+  const Particles& p = e.particles();
+  double m = 0, d = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
+    m += p.mass[i];
+    d += 2 * p.radius[i];
+    ++n;
+  }
+  if (n == 0) return 0;
+  const EngineStats s = e.stats();
+  return (s.kinetic_energy / n) / ((m / n) * gravity * (d / n));
+}
+
+double measure_filling_height(const Particles& p, const ShearCell& cell, double d_mean) {
+  const double h = 2 * d_mean;
+  std::map<std::pair<long, long>, double> top;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const long a = static_cast<long>(std::floor(p.x[i].x / h)), b = static_cast<long>(std::floor(p.x[i].y / h));
+    double& t = top[{a, b}];
+    t = std::max(t, p.x[i].z + p.radius[i]);
+  }
+  double sum = 0;
+  long n = 0;
+  for (const auto& [k, t] : top) {
+    // keep columns whose four corners are inside the domain
+    bool inside = true;
+    for (int c = 0; c < 4 && inside; ++c) {
+      const Vec3 corner{(k.first + (c & 1)) * h, (k.second + (c >> 1)) * h, 1.0};
+      inside = cell.contains(corner, 0.0) && cell.wedge.wrap_count(corner) == 0;
+    }
+    if (!inside) continue;
+    sum += t;
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+GlueResult glue_floor_layer(Engine& e, const ShearCell& cell, double gap_fraction) {
+  GlueResult g;
+  Particles& p = e.particles_mut();
+  const double rs2 = cell.params.split_radius * cell.params.split_radius;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
+    if (p.x[i].z - p.radius[i] >= gap_fraction * 2 * p.radius[i]) continue;
+    const double r2 = p.x[i].x * p.x[i].x + p.x[i].y * p.x[i].y;
+    const bool rot = r2 < rs2;
+    p.motion[i] = static_cast<std::uint8_t>(rot ? Motion::GluedRotating : Motion::GluedStatic);
+    p.v[i] = {};
+    p.w[i] = {};
+    for (auto& hw : p.wall_history) hw[i] = {};
+    (rot ? g.rotating : g.still) += 1;
+  }
+  e.invalidate();
+  return g;
+}
+
+}  // namespace shz
