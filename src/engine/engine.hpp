@@ -46,6 +46,7 @@ class Engine {
 
   // Driver controls.
   WallSet& walls() { return walls_; }
+  const WallSet& walls() const { return walls_; }
   void set_glued_omega(double om) { glued_omega_ = om; }
   double glued_omega() const { return glued_omega_; }
   void set_damping(double d) { cfg_.damping = d; }

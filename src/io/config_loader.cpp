@@ -28,9 +28,6 @@ using detail::Origins;
   throw ConfigError(where + ": " + key + ": " + problem);
 }
 
-[[noreturn]] void fail_type(const std::string& where, const std::string& key, const toml::node& n,
-                            const std::string& expected);
-
 std::string unknown_key_message(const std::string& key) {
   std::string msg = "unknown key " + text::quoted(key);
   const std::string hint = text::nearest(key, config_keys());
@@ -64,15 +61,19 @@ std::string shown(const toml::node& n) {
   return text::one_line(os.str());
 }
 
-void fail_type(const std::string& where, const std::string& key, const toml::node& n, const std::string& expected) {
+[[noreturn]] void fail_type(const std::string& where, const std::string& key, const toml::node& n,
+                            const std::string& expected) {
   fail(where, key, shown(n) + " is " + type_name(n) + ", expected " + expected);
 }
 
 std::string expected_number(const schema::Field& f) {
-  std::string e = f.dimension == units::Dimension::None
-                      ? "a number"
-                      : units::dimension_name(f.dimension) + " (a number in " + units::si_unit(f.dimension) +
-                            " or a string with a unit, e.g. '2.5 mm')";
+  std::string e = "a number";
+  if (f.dimension != units::Dimension::None) {
+    std::string names;
+    for (const auto& u : units::unit_names(f.dimension)) names += (names.empty() ? "" : ", ") + u;
+    e = units::dimension_name(f.dimension) + " (a number in " + units::si_unit(f.dimension) +
+        ", or a string with a unit: " + names + ")";
+  }
   if (!f.keyword.empty()) e += " or \"" + f.keyword + "\"";
   return e;
 }

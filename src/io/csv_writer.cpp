@@ -1,6 +1,7 @@
 #include "io/csv_writer.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -117,6 +118,9 @@ std::size_t CsvWriter::truncate_rows_after(const std::string& path, double colum
   if (!std::filesystem::exists(path, ec)) return 0;
   const std::string content = read_all(path);
   std::string out;
+  // Rows hold %.10g-rounded values: a row written at exactly the resume time
+  // may read back up to half a unit in the 10th digit above it and must stay.
+  const double limit = column0_max + 5e-10 * std::fabs(column0_max);
   std::size_t kept = 0, pos = 0;
   bool header = true;
   while (pos < content.size()) {
@@ -133,7 +137,7 @@ std::size_t CsvWriter::truncate_rows_after(const std::string& path, double colum
     char* end = nullptr;
     const double v = std::strtod(first.c_str(), &end);
     // An unparsable first column is damage, not data: stop there as well.
-    if (first.empty() || end == first.c_str() || !(v <= column0_max)) break;
+    if (first.empty() || end == first.c_str() || !(v <= limit)) break;
     out += line + '\n';
     ++kept;
   }

@@ -33,9 +33,9 @@ class CsvWriter {
   const std::string& path() const { return path_; }
 
   // Resume support: rewrites `path` (atomically) keeping the header and the
-  // leading rows whose first column is <= column0_max; the first row beyond
-  // it, and everything after, is dropped, as is a torn last line left by a
-  // crash. Returns the number of rows kept; a missing file is left missing
+  // leading rows whose first column is <= column0_max (allowing for the
+  // rows' own %.10g rounding); the first row beyond it, and everything
+  // after, is dropped, as is a torn last line left by a crash. Returns the number of rows kept; a missing file is left missing
   // and gives 0.
   static std::size_t truncate_rows_after(const std::string& path, double column0_max);
 

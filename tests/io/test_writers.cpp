@@ -418,6 +418,8 @@ TEST(CsvWriter, TruncateRowsAfterResumePointThenAppend) {
   EXPECT_EQ(slurp(p), "t,x\n0,0\n1,10\n2,20\n3,30\n4,40\n5,50\n");
   // Boundary: a row exactly at the resume time is kept.
   EXPECT_EQ(CsvWriter::truncate_rows_after(p, 5.0), 6u);
+  EXPECT_EQ(CsvWriter::truncate_rows_after(p, 4.99999999999), 6u);  // "5" was 4.99999999999 rounded
+  EXPECT_EQ(CsvWriter::truncate_rows_after(p, 4.9999), 5u);
   EXPECT_EQ(CsvWriter::truncate_rows_after(p, -1.0), 0u);
   EXPECT_EQ(slurp(p), "t,x\n");
   EXPECT_EQ(CsvWriter::truncate_rows_after(d / "missing.csv", 1.0), 0u);

@@ -1,0 +1,105 @@
+// Tangential contact history: survives pair-list rebuilds and periodic-wedge
+// crossings unchanged, and is erased when a contact opens.
+#include <gtest/gtest.h>
+
+#include "core/constants.hpp"
+#include "engine_fixtures.hpp"
+
+namespace shz {
+namespace {
+
+// Two spheres pressed together and dragged sideways at constant speed; returns
+// the tangential elastic force on particle 0 after `steps`, rotated back to
+// the frame of the unrotated setup.
+struct DragResult {
+  Vec3 history;
+  long rebuilds;
+  std::string digest;
+};
+
+DragResult drag_pair(double wedge_deg, double place_angle, bool rebuild_every_step, long steps) {
+  const Material m = test::soft_material(0.5);
+  const PairTable table = test::single_species_table(m, 4.1e-6);
+  Particles p;
+  const double R = 1.25e-3, r0 = 0.04;
+  // Pair along the radial direction at angle place_angle, slightly overlapping;
+  // both move tangentially (across the wedge face) with different speeds so the
+  // contact shears. A huge density makes the contact forces negligible for the
+  // motion, so the pair stays in contact on straight paths.
+  const RotZ rot = RotZ::angle(place_angle);
+  p.add(0, 0, R, 1e9, rot(Vec3{r0, 0, 0.02}));
+  p.add(1, 0, R, 1e9, rot(Vec3{r0 + 2 * R - 2e-5, 0, 0.02}));
+  p.v[0] = rot(Vec3{0, 0.010, 0});
+  p.v[1] = rot(Vec3{0, 0.011, 0});
+  EngineConfig cfg;
+  cfg.dt = 1e-5;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, 0};
+  Wedge w;
+  w.angle = wedge_deg * kPi / 180;
+  WallSet none;
+  Engine e(std::move(p), none, w, table, cfg);
+  for (long k = 0; k < steps; ++k) {
+    if (rebuild_every_step) e.invalidate();
+    e.step();
+  }
+  // History lives on the pair, in the frame of the smaller id (0). Undo the
+  // placement rotation and any wrap the particle had (its current angle).
+  const Particles& q = e.particles();
+  int i0 = q.id[0] == 0 ? 0 : 1;
+  const Vec3 x0 = q.x[i0];
+  const double ang = std::atan2(x0.y, x0.x);
+  Vec3 h{};
+  for (std::size_t t = 0; t < e.pairs().size(); ++t) h = e.pairs().history[t];
+  // Express in the particle's local (e_r, e_theta, z) basis: frame-independent.
+  const Vec3 er{std::cos(ang), std::sin(ang), 0}, et{-std::sin(ang), std::cos(ang), 0};
+  return {Vec3{dot(h, er), dot(h, et), h.z}, e.rebuilds(), e.digest()};
+}
+
+TEST(ContactHistory, SurvivesRebuildsUnchanged) {
+  const DragResult a = drag_pair(360, 0.3, false, 400);
+  const DragResult b = drag_pair(360, 0.3, true, 400);
+  EXPECT_GT(b.rebuilds, 300);
+  EXPECT_GT(norm(a.history), 0.0);
+  // Rebuilding re-creates the pair and carries the history over by id; with
+  // one pair the arithmetic is identical, so the results are bit-identical.
+  EXPECT_EQ(a.history, b.history);
+  EXPECT_EQ(a.digest, b.digest);
+}
+
+TEST(ContactHistory, SurvivesWedgeCrossingUnchanged) {
+  // The pair starts just below theta = 90 degrees of a 90-degree wedge and is
+  // dragged across the face (it wraps to theta ~ 0); the same motion in the
+  // full cell is the reference. In local cylindrical components the histories
+  // agree to round-off (the wrap rotates vectors by 90 degrees exactly in
+  // exact arithmetic; cos/sin of pi/2 carry ~1e-16 error).
+  const double start = 90.0 * kPi / 180 - 1.0e-4;
+  const DragResult full = drag_pair(360, start, false, 1500);
+  const DragResult wedge = drag_pair(90, start, false, 1500);
+  ASSERT_GT(norm(full.history), 0.0);
+  EXPECT_NEAR(wedge.history.x, full.history.x, 1e-9 * norm(full.history));
+  EXPECT_NEAR(wedge.history.y, full.history.y, 1e-9 * norm(full.history));
+  EXPECT_NEAR(wedge.history.z, full.history.z, 1e-9 * norm(full.history));
+}
+
+TEST(ContactHistory, ErasedWhenContactOpens) {
+  const Material m = test::soft_material(0.5);
+  const PairTable table = test::single_species_table(m, 0.0);
+  Particles p;
+  p.add(0, 0, 1e-3, 1017, {0.04, 0, 0.02});
+  p.add(1, 0, 1e-3, 1017, {0.04 + 2e-3 - 1e-5, 0, 0.02});
+  p.v[0] = {-0.01, 0.005, 0};  // separating and shearing
+  EngineConfig cfg;
+  cfg.dt = 1e-5;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, 0};
+  Engine e(std::move(p), WallSet{}, Wedge{}, table, cfg);
+  e.step();
+  ASSERT_EQ(e.pairs().size(), 1u);
+  EXPECT_GT(norm(e.pairs().history[0]), 0.0);
+  e.run(200);  // 2 mm apart now
+  for (std::size_t t = 0; t < e.pairs().size(); ++t) EXPECT_EQ(e.pairs().history[t], Vec3{});
+}
+
+}  // namespace
+}  // namespace shz
