@@ -1,0 +1,104 @@
+// Checkpoint/resume end to end (issue 4): SIGKILL, SIGTERM and a damaged
+// newest checkpoint all resume to the bit-identical final state.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cli_harness.hpp"
+
+namespace shz::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The uninterrupted reference run, computed once.
+const std::string& reference_digest() {
+  static const std::string d = [] {
+    const std::string dir = fresh_dir("ref");
+    const CmdResult r = run_cli("run " + tiny_config() + " --out " + dir + " --quiet");
+    EXPECT_EQ(r.code, 0) << r.out;
+    return digest_of(dir);
+  }();
+  return d;
+}
+
+// Starts a run, waits until it is shearing (the preparation checkpoint exists)
+// plus `extra_ms`, then sends `sig`.
+int interrupted_run(const std::string& dir, int sig, int extra_ms, std::string* out) {
+  const std::string log = dir + ".log";
+  const pid_t pid = spawn_cli({"run", tiny_config(), "--out", dir, "--quiet"}, log);
+  const bool shearing = wait_for_file(dir + "/results.json", pid, 120);
+  EXPECT_TRUE(shearing) << read_file(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
+  kill(pid, sig);
+  const int code = wait_exit(pid);
+  if (out) *out = read_file(log);
+  return code;
+}
+
+TEST(ResumeSlow, SigkillDuringShearResumesBitIdentical) {
+  const std::string ref = reference_digest();
+  ASSERT_FALSE(ref.empty());
+  std::mt19937 rng(static_cast<unsigned>(getpid()));
+  const int delay = 200 + static_cast<int>(rng() % 1200);  // a random moment of the shear phase
+  const std::string dir = fresh_dir("kill");
+  const int code = interrupted_run(dir, SIGKILL, delay, nullptr);
+  if (code == 0) GTEST_SKIP() << "run finished before the kill (machine too fast for the delay)";
+  EXPECT_EQ(code, 128 + SIGKILL);
+  EXPECT_TRUE(digest_of(dir).empty());  // it really did not finish
+  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(digest_of(dir), ref) << "kill after " << delay << " ms";
+}
+
+TEST(ResumeSlow, SigtermWritesCheckpointAndResumesIdentically) {
+  const std::string ref = reference_digest();
+  const std::string dir = fresh_dir("term");
+  std::string out;
+  const int code = interrupted_run(dir, SIGTERM, 300, &out);
+  if (code == 0) GTEST_SKIP() << "run finished before the signal";
+  EXPECT_EQ(code, 130) << out;
+  EXPECT_NE(out.find("shearzone resume"), std::string::npos) << out;  // tells how to resume
+  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(digest_of(dir), ref);
+}
+
+TEST(ResumeSlow, DamagedNewestCheckpointFallsBackToPrevious) {
+  const std::string ref = reference_digest();
+  const std::string dir = fresh_dir("corrupt");
+  const int code = interrupted_run(dir, SIGTERM, 700, nullptr);
+  if (code == 0) GTEST_SKIP() << "run finished before the signal";
+  std::vector<fs::path> ck;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+    if (e.path().filename().string().rfind("ckpt_", 0) == 0) ck.push_back(e.path());
+  std::sort(ck.begin(), ck.end());
+  ASSERT_GE(ck.size(), 2u);
+  {  // flip bytes in the middle of the newest checkpoint
+    std::fstream f(ck.back(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(ck.back()) / 2));
+    const char junk[16] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
+    f.write(junk, sizeof junk);
+  }
+  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("unusable"), std::string::npos) << r.out;  // says it fell back
+  EXPECT_EQ(digest_of(dir), ref);
+}
+
+TEST(ResumeSlow, ResumeRefusesPhysicsChangeButExtendsLambda) {
+  const std::string dir = fresh_dir("extend");
+  ASSERT_EQ(run_cli("run " + tiny_config() + " --out " + dir + " --quiet --set run.lambda_end=0.2").code, 0);
+  const std::string before = read_file(dir + "/results.json");
+  const CmdResult bad = run_cli("resume " + dir + " --quiet --set species.A.friction=0.3");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("species.A.friction"), std::string::npos) << bad.out;
+  EXPECT_EQ(read_file(dir + "/results.json"), before);  // nothing touched
+  // Extending lambda_end continues the same trajectory: equal to a run to 0.4.
+  const CmdResult ext = run_cli("resume " + dir + " --quiet --set run.lambda_end=0.4");
+  ASSERT_EQ(ext.code, 0) << ext.out;
+  EXPECT_EQ(digest_of(dir), reference_digest());
+}
+
+}  // namespace
+}  // namespace shz::test
