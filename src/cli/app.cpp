@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add_info_command(app, reg);
   add_contact_command(app, reg);
   add_plot_command(app, reg);
+  add_study_command(app, reg);
+  add_analyze_command(app, reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,7 @@ void add_run_commands(CLI::App& app, CommandRegistry& reg);   // run, resume
 void add_info_command(CLI::App& app, CommandRegistry& reg);
 void add_contact_command(CLI::App& app, CommandRegistry& reg);
 void add_plot_command(CLI::App& app, CommandRegistry& reg);
+void add_study_command(CLI::App& app, CommandRegistry& reg);   // study (docs/study.md)
+void add_analyze_command(CLI::App& app, CommandRegistry& reg);
 
 }  // namespace shz::cli

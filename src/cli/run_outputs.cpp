@@ -2,7 +2,11 @@
 
 #include <cmath>
 
+#include "analysis/sample_schedule.hpp"
+#include "analysis/segregation.hpp"
+#include "analysis/snapshot_bundle.hpp"
 #include "cli/snapshot_builder.hpp"
+#include "io/bundle_h5.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
@@ -30,19 +34,9 @@ void RunOutputs::start(bool resume, double t_resume) {
 
 void RunOutputs::timeseries_row(const Engine& e, double lambda) {
   const EngineStats s = e.stats();
-  const Particles& p = e.particles();
-  double sr[2] = {0, 0}, sz[2] = {0, 0};
-  long n[2] = {0, 0};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
-    const int k = p.species[i] == 0 ? 0 : 1;
-    sr[k] += std::sqrt(p.x[i].x * p.x[i].x + p.x[i].y * p.x[i].y);
-    sz[k] += p.x[i].z;
-    ++n[k];
-  }
-  auto mean = [](double s, long c) { return c > 0 ? s / c : std::nan(""); };
+  const auto m = species_means(particle_sample(e));
   ts_->row({e.time(), lambda, s.kinetic_energy, static_cast<double>(s.contacts), s.max_overlap_over_d, s.disk_torque,
-            mean(sr[0], n[0]), mean(sz[0], n[0]), mean(sr[1], n[1]), mean(sz[1], n[1])});
+            m[0].mean_r, m[0].mean_z, m[1].mean_r, m[1].mean_z});
 }
 
 void RunOutputs::snapshot(const Engine& e, double lambda) {
@@ -54,17 +48,59 @@ void RunOutputs::snapshot(const Engine& e, double lambda) {
   pvd_->add(e.time(), name);
 }
 
-long RunOutputs::steps_to_next_sample(long) const { return 1L << 40; }
-void RunOutputs::maybe_sample(const Engine&, long, double) {}
+void RunOutputs::begin_shear(double filling_height) {
+  ctx_.omega = m_.omega;
+  ctx_.filling_height = filling_height;
+  ctx_.split_radius = m_.config.cell.split_radius;
+  ctx_.outer_radius = m_.config.cell.outer_radius;
+  ctx_.inner_radius = m_.cell.inner_radius;
+  cg_ = std::make_unique<CoarseGrainer>(m_.config.analysis, analysis_grid(m_.config.analysis, ctx_, m_.cell.wedge.angle));
+}
+
+// Samples are due at fixed lambdas (analysis/sample_schedule.hpp); the first
+// step at or after each one takes it.
+long RunOutputs::steps_to_next_sample(long shear_step) const {
+  constexpr long kNever = 1L << 40;
+  if (!cg_ || cg_->samples() >= m_.config.analysis.samples) return kNever;
+  const double lam = sample_lambda(m_.config.analysis, cg_->samples());
+  const long target = static_cast<long>(std::ceil(lam / (std::abs(m_.omega) * m_.dt)));
+  return std::max(1L, target - shear_step);
+}
+
+void RunOutputs::maybe_sample(const Engine& e, long, double lambda) {
+  if (!cg_ || !sample_due(m_.config.analysis, cg_->samples(), lambda)) return;
+  const Snapshot snap = make_snapshot(e, lambda);
+  const long k = m_.config.output.sample_snapshot_every;
+  if (k > 0 && cg_->samples() % k == 0) {
+    char name[64];
+    std::snprintf(name, sizeof name, "samples/sample_%06ld.h5", cg_->samples());
+    dir_.ensure_subdir("samples");
+    io::write_bundle_h5(dir_.path(name), snapshot_to_bundle(snap));
+  }
+  cg_->accumulate(snap);
+}
 
 void RunOutputs::merge_results(const nlohmann::json& patch) { io::merge_into_results(dir_.path("results.json"), patch); }
 
 void RunOutputs::finish(const Engine& e, double lambda, nlohmann::json results) {
   if (pvd_->entries().empty() || pvd_->entries().back().timestep != e.time()) snapshot(e, lambda);
+  if (cg_) results.update(write_analysis_outputs(dir_, *cg_, ctx_, particle_sample(e)));
   merge_results(results);
 }
 
-void RunOutputs::save(DataBundle&) const {}
-void RunOutputs::restore(const DataBundle&) {}
+void RunOutputs::save(DataBundle& b) const {
+  if (!cg_) return;
+  b.insert_prefixed("cg", cg_->to_bundle());
+  b.f64["outputs/context"] = {ctx_.omega, ctx_.filling_height, ctx_.split_radius, ctx_.outer_radius, ctx_.inner_radius};
+}
+
+void RunOutputs::restore(const DataBundle& b) {
+  const DataBundle cg = b.extract_prefixed("cg");
+  if (cg.empty()) return;
+  cg_ = std::make_unique<CoarseGrainer>(CoarseGrainer::from_bundle(cg));
+  const auto& c = b.doubles("outputs/context");
+  if (c.size() < 5) throw std::runtime_error("checkpoint: analysis context incomplete");
+  ctx_ = {c[0], c[1], c[2], c[3], c[4]};
+}
 
 }  // namespace shz::cli

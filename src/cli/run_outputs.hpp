@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/coarse_grainer.hpp"
+#include "cli/analysis_outputs.hpp"
 #include "cli/model.hpp"
 #include "core/data_bundle.hpp"
 #include "engine/engine.hpp"
@@ -22,6 +24,8 @@ class RunOutputs {
   ~RunOutputs();
   // Opens the files; on resume drops rows and snapshots newer than t_resume.
   void start(bool resume, double t_resume);
+  // Shearing starts: the coarse-graining grid needs the measured filling height.
+  void begin_shear(double filling_height);
   void timeseries_row(const Engine& e, double lambda);
   void snapshot(const Engine& e, double lambda);
   // Coarse-graining samples, at fixed shear-phase step numbers.
@@ -37,6 +41,8 @@ class RunOutputs {
   const io::RunDirectory& dir_;
   std::unique_ptr<io::CsvWriter> ts_;
   std::unique_ptr<io::PvdCollection> pvd_;
+  std::unique_ptr<CoarseGrainer> cg_;
+  AnalysisContext ctx_;
 };
 
 }  // namespace shz::cli

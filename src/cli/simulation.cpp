@@ -306,6 +306,7 @@ class Driver {
     engine_->invalidate();
     st_.phase = kShear;
     st_.shear_start_step = engine_->steps();
+    out_.begin_shear(st_.filling_height);
     std::ostringstream os;
     os << "settled after " << t << " s; filling height H = " << st_.filling_height * 1e3 << " mm; glued "
        << g.rotating << " rotating + " << g.still << " still floor particles";

@@ -26,6 +26,29 @@ struct DataBundle {
   const std::vector<std::int64_t>& ints(const std::string& k) const { return get(i64, k); }
   const std::vector<std::uint8_t>& bytes(const std::string& k) const { return get(u8, k); }
   const std::string& attr(const std::string& k) const { return get(attrs, k); }
+
+  // Nesting: copy every entry of `b` into this bundle under "prefix/...".
+  void insert_prefixed(const std::string& prefix, const DataBundle& b) {
+    for (const auto& [k, v] : b.f64) f64[prefix + "/" + k] = v;
+    for (const auto& [k, v] : b.i64) i64[prefix + "/" + k] = v;
+    for (const auto& [k, v] : b.u8) u8[prefix + "/" + k] = v;
+    for (const auto& [k, v] : b.attrs) attrs[prefix + "/" + k] = v;
+  }
+  // The entries under "prefix/", with the prefix removed.
+  DataBundle extract_prefixed(const std::string& prefix) const {
+    DataBundle out;
+    const std::string p = prefix + "/";
+    auto take = [&](const auto& src, auto& dst) {
+      for (const auto& [k, v] : src)
+        if (k.compare(0, p.size(), p) == 0) dst[k.substr(p.size())] = v;
+    };
+    take(f64, out.f64);
+    take(i64, out.i64);
+    take(u8, out.u8);
+    take(attrs, out.attrs);
+    return out;
+  }
+  bool empty() const { return f64.empty() && i64.empty() && u8.empty() && attrs.empty(); }
 };
 
 }  // namespace shz

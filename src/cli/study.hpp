@@ -1,0 +1,125 @@
+#pragma once
+// `shearzone study STUDY.toml`: a parametric study (the paper's 35 runs: 7
+// mixing ratios x 5 material cases) from one file, run locally (--jobs N),
+// as a Slurm job array (--slurm, --case-index K) and aggregated (--collect).
+// The study file, the case order and the outputs are described in
+// docs/study.md ("Studies"); the cluster workflow in docs/cluster.md.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shz::cli::study {
+
+// The material cases of SPEC §5 / paper Table 3, in the table's order (the
+// order of the `sample.case` keywords).
+const std::vector<std::string>& material_cases();
+
+// One extra sweep axis, `[sweep] label = [...]`: each value is one or more
+// --set strings applied together.
+struct SweepAxis {
+  std::string label;
+  std::vector<std::vector<std::string>> values;
+};
+
+// Resources of the Slurm scripts, `[slurm]` in the study file.
+struct SlurmSettings {
+  int cpus_per_task = 4;
+  std::string time;           // per array task, e.g. "12:00:00"; empty: cluster default
+  std::string collect_time = "00:30:00";
+  std::string partition, account, qos, mem;
+  int max_parallel = 0;       // 0: no limit; else "--array=0-N%max_parallel"
+  std::vector<std::string> sbatch;  // extra sbatch options, e.g. "--constraint=avx2"
+  std::vector<std::string> setup;   // shell lines run before shearzone (module load ...)
+};
+
+struct StudySpec {
+  std::string file;           // the study file, absolute
+  std::string name;           // its file name without extension (job names)
+  std::string description;
+  std::string base;           // base config as written in the file
+  std::string base_path;      // absolute
+  std::string out;            // the study directory, absolute
+  std::vector<double> X;
+  std::vector<std::string> cases;
+  std::vector<long> seeds;    // empty: the base config's sample.seed
+  std::vector<std::string> sets;    // applied to every case
+  std::vector<SweepAxis> sweeps;
+  int jobs = 1;               // default of --jobs
+  int threads = 0;            // threads per case; 0: cores / jobs
+  SlurmSettings slurm;
+};
+
+// One run of the study. Cases are enumerated case-major: material case (in
+// the file's order), then X, then seed, then the sweep axes (the last axis
+// fastest): index = ((c * nX + x) * nSeeds + s) * nSweep + k.
+struct StudyCase {
+  int index = 0;
+  std::string name;           // directory name under STUDY_DIR/cases, e.g. "real_X0.5"
+  std::string material_case;
+  double X = 0;
+  std::optional<long> seed;   // empty: the base config's
+  std::vector<int> sweep;     // value index on each sweep axis
+  std::vector<std::string> overrides;  // --set list: study set, sweep values, sample.X/case/seed
+};
+
+// Parses and validates the study file. Relative `base` is relative to the
+// study file, relative `out` to the current directory; `out_override`
+// (--out) replaces `out`. Throws io::ConfigError naming the file, line and key.
+StudySpec load_study(const std::string& path, const std::string& out_override = "");
+
+std::vector<StudyCase> enumerate_cases(const StudySpec& s);
+std::string case_dir(const StudySpec& s, const StudyCase& c);
+
+// What a case directory holds (from the files alone).
+enum class CaseState {
+  NotStarted,   // no run there
+  Started,      // a run began but left no checkpoint: starts over
+  Interrupted,  // checkpoints but no final state: resumes
+  Finished,     // results.json has final_state_digest
+};
+CaseState case_state(const std::string& dir);
+const char* state_name(CaseState s);
+
+// What the study does with a case, after comparing the directory's stored
+// config with the study's.
+struct CasePlan {
+  enum Action { Skip, Resume, Fresh } action = Fresh;
+  CaseState state = CaseState::NotStarted;
+  std::vector<std::string> resume_sets;  // e.g. run.lambda_end=... when only that grew
+  std::string note;
+};
+// Throws io::ConfigError if the case's config does not load, or if the
+// directory holds a run of a different configuration and !restart_stale.
+CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale);
+
+// Estimated cost (particle-steps) of a case, for scheduling and the ETA.
+double case_cost(const StudySpec& s, const StudyCase& c);
+
+// --collect: reads every case directory and writes study_results.csv/.json,
+// study_fits.csv and study_timing.csv in the study directory; with `plot`,
+// draws the figures (scripts/plot_study.py). Returns the number of finished
+// cases. Missing results are null / nan in the tables, with a warning.
+int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot);
+
+// --slurm: writes STUDY_DIR/slurm/{array.sbatch,collect.sbatch,submit.sh}
+// for the binary `exe`. Returns the path of array.sbatch.
+std::string write_slurm(const StudySpec& s, const std::vector<StudyCase>& cases, const std::string& exe);
+
+// Local scheduler and single-case entry points (exit codes of run/resume).
+struct LocalOptions {
+  int jobs = 1;
+  int threads = 0;
+  bool restart_stale = false;
+  bool plot = true;
+  bool quiet = false;
+};
+int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const LocalOptions& o);
+int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int index, int threads,
+                   bool restart_stale);
+
+// Number of CPUs this process may run on (affinity mask).
+int available_cpus();
+// Absolute path of the running shearzone binary.
+std::string self_exe();
+
+}  // namespace shz::cli::study
