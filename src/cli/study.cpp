@@ -1,8 +1,579 @@
-// `shearzone study` (work in progress).
+// `shearzone study`: the study file, the case list, the state of a case
+// directory, and the command itself. The scheduler is in study_local.cpp,
+// the Slurm scripts in study_slurm.cpp, the tables in study_collect.cpp.
+#include "cli/study.hpp"
+
+#include <sched.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <set>
+#include <thread>
+
 #include "cli/commands.hpp"
+#include "cli/model.hpp"
+#include "cli/simulation.hpp"
+#include "io/config_loader.hpp"
+#include "io/config_text.hpp"
+#include "io/json_io.hpp"
+
+namespace shz::cli::study {
+
+namespace fs = std::filesystem;
+using io::ConfigError;
+
+const std::vector<std::string>& material_cases() {
+  static const std::vector<std::string> v = {"real", "E_soft_mu_real", "E_hard_mu_real", "E_real_mu_soft",
+                                             "E_real_mu_hard"};
+  return v;
+}
+
+namespace {
+
+const std::vector<std::string>& top_keys() {
+  static const std::vector<std::string> k = {"description", "base", "out", "X", "cases", "seeds",
+                                             "set", "jobs", "threads", "sweep", "slurm"};
+  return k;
+}
+const std::vector<std::string>& slurm_keys() {
+  static const std::vector<std::string> k = {"cpus_per_task", "time", "collect_time", "partition", "account",
+                                             "qos", "mem", "max_parallel", "sbatch", "setup"};
+  return k;
+}
+
+// Messages look like the config loader's: "file:line: key: problem".
+struct Reader {
+  std::string source;  // the study file as given on the command line
+
+  std::string where(const toml::node& n) const {
+    const auto& p = n.source().begin;
+    return p.line > 0 ? source + ":" + std::to_string(p.line) : source;
+  }
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& problem) const {
+    throw ConfigError(where(n) + ": " + key + ": " + problem);
+  }
+  static std::string shown(const toml::node& n) {
+    if (const auto* s = n.as_string()) return io::text::quoted(s->get());
+    if (const auto* i = n.as_integer()) return std::to_string(i->get());
+    if (const auto* d = n.as_floating_point()) return io::text::format_double(d->get());
+    if (n.is_array()) return "an array";
+    if (n.is_table()) return "a table";
+    if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+    return "a value";
+  }
+
+  std::string string(const toml::node& n, const std::string& key) const {
+    const auto* s = n.as_string();
+    if (!s) fail(n, key, shown(n) + " must be a string");
+    const std::string v = s->get();
+    if (v.find_first_of("\n\r") != std::string::npos) fail(n, key, "must be one line");
+    return v;
+  }
+  long integer(const toml::node& n, const std::string& key, long min) const {
+    const auto* i = n.as_integer();
+    if (!i) fail(n, key, shown(n) + " must be an integer");
+    if (i->get() < min) fail(n, key, std::to_string(i->get()) + " must be >= " + std::to_string(min));
+    return static_cast<long>(i->get());
+  }
+  const toml::array& array(const toml::node& n, const std::string& key, bool non_empty = true) const {
+    const auto* a = n.as_array();
+    if (!a) fail(n, key, shown(n) + " must be an array");
+    if (non_empty && a->empty()) fail(n, key, "must not be empty");
+    return *a;
+  }
+  std::vector<std::string> strings(const toml::node& n, const std::string& key) const {
+    std::vector<std::string> v;
+    const auto& a = array(n, key, false);
+    for (std::size_t i = 0; i < a.size(); ++i) v.push_back(string(*a.get(i), key + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+
+  // A --set string: "section.key=value"; the study's own axes may not be set.
+  void check_set(const toml::node& n, const std::string& key, const std::string& s, bool seeds_given) const {
+    const auto eq = s.find('=');
+    std::string k = eq == std::string::npos ? "" : s.substr(0, eq);
+    k.erase(0, k.find_first_not_of(" \t"));
+    k.erase(k.find_last_not_of(" \t") + 1);
+    if (k.empty()) fail(n, key, io::text::quoted(s) + " must be section.key=value (--set syntax)");
+    if (k == "sample.X") fail(n, key, io::text::quoted(s) + ": sample.X is the study's X list, not a set");
+    if (k == "sample.case") fail(n, key, io::text::quoted(s) + ": sample.case is the study's cases list, not a set");
+    if (k == "sample.seed" && seeds_given)
+      fail(n, key, io::text::quoted(s) + ": sample.seed conflicts with the study's seeds list");
+  }
+};
+
+void check_keys(const Reader& r, const toml::table& t, const std::vector<std::string>& allowed,
+                const std::string& prefix) {
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string msg = "unknown key " + io::text::quoted(prefix + key);
+    std::vector<std::string> full;
+    for (const auto& a : allowed) full.push_back(prefix + a);
+    const std::string hint = io::text::nearest(prefix + key, full);
+    if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
+    const auto& p = k.source().begin;
+    throw ConfigError((p.line > 0 ? r.source + ":" + std::to_string(p.line) : r.source) + ": " + msg +
+                      "; see docs/study.md for the study file's keys");
+  }
+}
+
+std::string format_x(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+bool valid_label(const std::string& s) {
+  if (s.empty() || s.size() > 40) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+}
+
+bool valid_slurm_time(const std::string& s) {
+  static const std::regex re(R"(^(\d+-)?\d+(:\d+){0,2}$)");
+  return std::regex_match(s, re);
+}
+
+void parse_slurm(const Reader& r, const toml::table& t, SlurmSettings& s) {
+  check_keys(r, t, slurm_keys(), "slurm.");
+  for (auto&& [k, v] : t) {
+    const std::string key = "slurm." + std::string(k.str());
+    const std::string leaf(k.str());
+    if (leaf == "cpus_per_task") s.cpus_per_task = static_cast<int>(r.integer(v, key, 1));
+    else if (leaf == "max_parallel") s.max_parallel = static_cast<int>(r.integer(v, key, 0));
+    else if (leaf == "sbatch") s.sbatch = r.strings(v, key);
+    else if (leaf == "setup") s.setup = r.strings(v, key);
+    else {
+      const std::string val = r.string(v, key);
+      if ((leaf == "time" || leaf == "collect_time") && !valid_slurm_time(val))
+        r.fail(v, key, io::text::quoted(val) + " is not a Slurm time (minutes, HH:MM:SS or D-HH:MM:SS)");
+      if (leaf == "time") s.time = val;
+      else if (leaf == "collect_time") s.collect_time = val;
+      else if (leaf == "partition") s.partition = val;
+      else if (leaf == "account") s.account = val;
+      else if (leaf == "qos") s.qos = val;
+      else if (leaf == "mem") s.mem = val;
+    }
+  }
+  for (const auto& o : s.sbatch)
+    if (o.rfind("--", 0) != 0 && o.rfind("-", 0) != 0)
+      throw ConfigError(r.source + ": slurm.sbatch: " + io::text::quoted(o) + " must be an sbatch option like '--constraint=avx2'");
+}
+
+void parse_sweep(const Reader& r, const toml::table& t, bool seeds_given, std::vector<SweepAxis>& out) {
+  std::vector<std::pair<toml::source_position, SweepAxis>> axes;
+  for (auto&& [k, v] : t) {
+    const std::string label(k.str());
+    const std::string key = "sweep." + label;
+    if (!valid_label(label)) r.fail(v, key, "the axis name may hold only letters, digits, '_' and '-'");
+    SweepAxis ax;
+    ax.label = label;
+    const auto& a = r.array(v, key);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const toml::node& e = *a.get(i);
+      const std::string ek = key + "[" + std::to_string(i) + "]";
+      std::vector<std::string> sets;
+      if (e.is_string()) sets.push_back(r.string(e, ek));
+      else if (e.is_array()) sets = r.strings(e, ek);
+      else r.fail(e, ek, Reader::shown(e) + " must be a --set string or an array of them");
+      if (sets.empty()) r.fail(e, ek, "must not be empty");
+      for (const auto& s : sets) r.check_set(e, ek, s, seeds_given);
+      if (std::find(ax.values.begin(), ax.values.end(), sets) != ax.values.end())
+        r.fail(e, ek, "duplicate value");
+      ax.values.push_back(sets);
+    }
+    axes.emplace_back(k.source().begin, std::move(ax));
+  }
+  // toml++ iterates keys sorted; the axis order is the file's.
+  std::stable_sort(axes.begin(), axes.end(), [](const auto& a, const auto& b) {
+    return a.first.line != b.first.line ? a.first.line < b.first.line : a.first.column < b.first.column;
+  });
+  for (auto& [p, ax] : axes) out.push_back(std::move(ax));
+}
+
+}  // namespace
+
+StudySpec load_study(const std::string& path, const std::string& out_override) {
+  if (!fs::exists(path)) throw ConfigError("study file " + io::text::quoted(path) + " not found");
+  if (fs::is_directory(path)) throw ConfigError(io::text::quoted(path) + " is a directory, expected a study file");
+  Reader r{path};
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ConfigError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                      ": TOML syntax error: " + io::text::one_line(e.description(), 1000));
+  }
+  check_keys(r, root, top_keys(), "");
+  StudySpec s;
+  s.file = fs::absolute(path).lexically_normal().string();
+  s.name = fs::path(path).stem().string();
+  const fs::path dir = fs::path(s.file).parent_path();
+
+  const bool seeds_given = root.contains("seeds");
+  if (const auto* n = root.get("description")) s.description = r.string(*n, "description");
+  if (const auto* n = root.get("base")) {
+    s.base = r.string(*n, "base");
+    if (s.base.empty()) r.fail(*n, "base", "must not be empty");
+    const fs::path p = fs::path(s.base).is_absolute() ? fs::path(s.base) : dir / s.base;
+    if (!fs::is_regular_file(p))
+      r.fail(*n, "base", io::text::quoted(s.base) + " not found (looked for " + p.lexically_normal().string() + ")");
+    s.base_path = fs::absolute(p).lexically_normal().string();
+  } else {
+    throw ConfigError(path + ": base: missing; name the config every case starts from, e.g. base = \"quick.toml\" (relative to the study file)");
+  }
+  std::string out = "studies/" + s.name;
+  if (const auto* n = root.get("out")) {
+    out = r.string(*n, "out");
+    if (out.empty()) r.fail(*n, "out", "must not be empty");
+  }
+  if (!out_override.empty()) out = out_override;
+  s.out = fs::absolute(out).lexically_normal().string();
+  while (s.out.size() > 1 && s.out.back() == '/') s.out.pop_back();
+
+  if (const auto* n = root.get("X")) {
+    const auto& a = r.array(*n, "X");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const toml::node& e = *a.get(i);
+      const std::string k = "X[" + std::to_string(i) + "]";
+      double x;
+      if (const auto* iv = e.as_integer()) x = static_cast<double>(iv->get());
+      else if (const auto* fv = e.as_floating_point()) x = fv->get();
+      else r.fail(e, k, Reader::shown(e) + " must be a number");
+      if (!std::isfinite(x) || x < 0 || x > 1) r.fail(e, k, io::text::format_double(x) + " must be in [0, 1]");
+      if (std::find(s.X.begin(), s.X.end(), x) != s.X.end()) r.fail(e, k, io::text::format_double(x) + " is listed twice");
+      s.X.push_back(x);
+    }
+  } else {
+    throw ConfigError(path + ": X: missing; list the mixing ratios, e.g. X = [0, 0.05, 0.25, 0.5, 0.75, 0.85, 1]");
+  }
+  if (const auto* n = root.get("cases")) {
+    const auto& a = r.array(*n, "cases");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const toml::node& e = *a.get(i);
+      const std::string k = "cases[" + std::to_string(i) + "]";
+      const std::string c = r.string(e, k);
+      const auto& all = material_cases();
+      if (std::find(all.begin(), all.end(), c) == all.end()) {
+        std::string msg = io::text::quoted(c) + " is not a material case";
+        const std::string hint = io::text::nearest(c, all);
+        if (!hint.empty()) msg += " (did you mean \"" + hint + "\"?)";
+        r.fail(e, k, msg + "; one of real, E_soft_mu_real, E_hard_mu_real, E_real_mu_soft, E_real_mu_hard");
+      }
+      if (std::find(s.cases.begin(), s.cases.end(), c) != s.cases.end()) r.fail(e, k, io::text::quoted(c) + " is listed twice");
+      s.cases.push_back(c);
+    }
+  } else {
+    s.cases = {"real"};
+  }
+  if (const auto* n = root.get("seeds")) {
+    const auto& a = r.array(*n, "seeds");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const long v = r.integer(*a.get(i), "seeds[" + std::to_string(i) + "]", 0);
+      if (std::find(s.seeds.begin(), s.seeds.end(), v) != s.seeds.end())
+        r.fail(*a.get(i), "seeds[" + std::to_string(i) + "]", std::to_string(v) + " is listed twice");
+      s.seeds.push_back(v);
+    }
+  }
+  if (const auto* n = root.get("set")) {
+    const auto& a = r.array(*n, "set", false);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string k = "set[" + std::to_string(i) + "]";
+      const std::string v = r.string(*a.get(i), k);
+      r.check_set(*a.get(i), k, v, seeds_given);
+      s.sets.push_back(v);
+    }
+  }
+  if (const auto* n = root.get("jobs")) s.jobs = static_cast<int>(r.integer(*n, "jobs", 1));
+  if (const auto* n = root.get("threads")) s.threads = static_cast<int>(r.integer(*n, "threads", 0));
+  if (const auto* n = root.get("sweep")) {
+    const auto* t = n->as_table();
+    if (!t) r.fail(*n, "sweep", Reader::shown(*n) + " must be a table [sweep]");
+    parse_sweep(r, *t, seeds_given, s.sweeps);
+  }
+  if (const auto* n = root.get("slurm")) {
+    const auto* t = n->as_table();
+    if (!t) r.fail(*n, "slurm", Reader::shown(*n) + " must be a table [slurm]");
+    parse_slurm(r, *t, s.slurm);
+  }
+  return s;
+}
+
+std::vector<StudyCase> enumerate_cases(const StudySpec& s) {
+  // Sweep combinations, last axis fastest.
+  std::vector<std::vector<int>> combos = {{}};
+  for (const auto& ax : s.sweeps) {
+    std::vector<std::vector<int>> next;
+    for (const auto& c : combos)
+      for (int k = 0; k < static_cast<int>(ax.values.size()); ++k) {
+        auto d = c;
+        d.push_back(k);
+        next.push_back(d);
+      }
+    combos = std::move(next);
+  }
+  std::vector<std::optional<long>> seeds;
+  if (s.seeds.empty()) seeds.push_back(std::nullopt);
+  for (long v : s.seeds) seeds.push_back(v);
+
+  std::vector<StudyCase> out;
+  std::set<std::string> names;
+  for (const auto& mc : s.cases)
+    for (double x : s.X)
+      for (const auto& seed : seeds)
+        for (const auto& combo : combos) {
+          StudyCase c;
+          c.index = static_cast<int>(out.size());
+          c.material_case = mc;
+          c.X = x;
+          c.seed = seed;
+          c.sweep = combo;
+          c.name = mc + "_X" + format_x(x);
+          if (seed) c.name += "_s" + std::to_string(*seed);
+          c.overrides = s.sets;
+          for (std::size_t a = 0; a < combo.size(); ++a) {
+            c.name += "_" + s.sweeps[a].label + std::to_string(combo[a]);
+            for (const auto& v : s.sweeps[a].values[combo[a]]) c.overrides.push_back(v);
+          }
+          c.overrides.push_back("sample.X=" + io::text::format_double(x));
+          c.overrides.push_back("sample.case=\"" + mc + "\"");
+          if (seed) c.overrides.push_back("sample.seed=" + std::to_string(*seed));
+          if (!names.insert(c.name).second)
+            throw ConfigError(s.file + ": two cases share the directory name '" + c.name +
+                              "' (X values too close for 6 significant digits?)");
+          out.push_back(std::move(c));
+        }
+  return out;
+}
+
+std::string case_dir(const StudySpec& s, const StudyCase& c) { return s.out + "/cases/" + c.name; }
+
+CaseState case_state(const std::string& dir) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (fs::exists(d / "results.json", ec)) {
+    try {
+      const nlohmann::json j = io::read_json((d / "results.json").string());
+      if (j.is_object() && j.contains("final_state_digest") && j["final_state_digest"].is_string() &&
+          !j["final_state_digest"].get<std::string>().empty())
+        return CaseState::Finished;
+    } catch (const std::exception&) {
+    }
+  }
+  if (fs::is_directory(d / "checkpoints", ec)) {
+    for (const auto& e : fs::directory_iterator(d / "checkpoints", ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".h5") return CaseState::Interrupted;
+    }
+  }
+  if (fs::exists(d / "config.toml", ec) || fs::exists(d / "results.json", ec)) return CaseState::Started;
+  return CaseState::NotStarted;
+}
+
+const char* state_name(CaseState s) {
+  switch (s) {
+    case CaseState::NotStarted: return "not started";
+    case CaseState::Started: return "started";
+    case CaseState::Interrupted: return "interrupted";
+    case CaseState::Finished: return "finished";
+  }
+  return "?";
+}
+
+namespace {
+std::string case_context(const StudySpec& s, const StudyCase& c) {
+  return s.file + ": case " + std::to_string(c.index) + " (" + c.name + ")";
+}
+
+SimConfig case_config(const StudySpec& s, const StudyCase& c) {
+  try {
+    return io::load_config_file(s.base_path, c.overrides);
+  } catch (const ConfigError& e) {
+    throw ConfigError(case_context(s, c) + ": " + e.what());
+  }
+}
+}  // namespace
+
+CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale) {
+  const SimConfig wanted = case_config(s, c);
+  try {
+    (void)build_model(wanted);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(case_context(s, c) + ": " + e.what());
+  }
+  CasePlan p;
+  const std::string dir = case_dir(s, c);
+  p.state = case_state(dir);
+  if (p.state == CaseState::NotStarted) {
+    p.action = CasePlan::Fresh;
+    return p;
+  }
+  // Compare with the configuration the directory's run was started with.
+  std::vector<std::string> diffs;
+  bool unreadable = false;
+  const std::string stored_path = dir + "/config.toml";
+  if (fs::exists(stored_path)) {
+    try {
+      const SimConfig stored = io::load_config_file(stored_path);
+      diffs = io::config_differences(stored, wanted);
+      diffs.erase(std::remove_if(diffs.begin(), diffs.end(),
+                                 [](const std::string& k) {
+                                   return k == "run.threads" || k.rfind("checkpoint.", 0) == 0;
+                                 }),
+                  diffs.end());
+      if (diffs.size() == 1 && diffs[0] == "run.lambda_end" && p.state != CaseState::Started) {
+        if (wanted.run.lambda_end > stored.run.lambda_end) {
+          p.resume_sets.push_back("run.lambda_end=" + io::text::format_double(wanted.run.lambda_end));
+          diffs.clear();
+          p.note = "run.lambda_end raised to " + io::text::format_double(wanted.run.lambda_end);
+        }
+      }
+    } catch (const std::exception&) {
+      unreadable = true;
+    }
+  } else {
+    unreadable = true;
+  }
+  if (p.state == CaseState::Started) {
+    p.action = CasePlan::Fresh;  // nothing to continue from
+    p.note = "no checkpoint: starting over";
+    return p;
+  }
+  if (unreadable || !diffs.empty()) {
+    std::string what = unreadable ? "holds no readable config.toml" : "holds a run of a different configuration (";
+    if (!unreadable) {
+      for (std::size_t i = 0; i < diffs.size(); ++i) what += (i ? ", " : "") + diffs[i];
+      what += ")";
+    }
+    if (!restart_stale)
+      throw ConfigError(case_context(s, c) + ": " + dir + " " + what +
+                        "; rerun with --restart-stale to start such cases over, or delete the directory");
+    p.action = CasePlan::Fresh;
+    p.note = "stale (" + what + "): starting over";
+    return p;
+  }
+  p.action = p.state == CaseState::Finished && p.resume_sets.empty() ? CasePlan::Skip : CasePlan::Resume;
+  return p;
+}
+
+double case_cost(const StudySpec& s, const StudyCase& c) {
+  try {
+    const Model m = build_model(case_config(s, c));
+    const double settle_steps = m.config.prepare.settle_min_time / m.dt;
+    return static_cast<double>(m.counts.total()) * (static_cast<double>(m.shear_steps()) + settle_steps);
+  } catch (const std::exception&) {
+    return 1.0;
+  }
+}
+
+int available_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+  const auto n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the shearzone binary (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+}  // namespace shz::cli::study
 
 namespace shz::cli {
-void add_study_command(CLI::App& app, CommandRegistry& reg) {
-  app.add_subcommand("study", "run a parametric study (in progress)");
+
+namespace {
+struct StudyOptions {
+  std::string file;
+  std::string out;
+  int jobs = 0;
+  int threads = 0;
+  int case_index = -1;
+  bool slurm = false, collect = false, list = false, no_plot = false, restart_stale = false, quiet = false;
+};
+
+int list_cases(const study::StudySpec& s, const std::vector<study::StudyCase>& cases) {
+  std::printf("study %s: %zu cases in %s\n", s.file.c_str(), cases.size(), s.out.c_str());
+  std::printf("%5s  %-32s  %-14s  %6s  %12s  %s\n", "index", "name", "case", "X", "cost", "state");
+  double total = 0;
+  int finished = 0;
+  for (const auto& c : cases) {
+    const double cost = study::case_cost(s, c);
+    total += cost;
+    const study::CaseState st = study::case_state(study::case_dir(s, c));
+    finished += st == study::CaseState::Finished;
+    std::printf("%5d  %-32s  %-14s  %6s  %12.3g  %s\n", c.index, c.name.c_str(), c.material_case.c_str(),
+                io::text::format_double(c.X).c_str(), cost, study::state_name(st));
+  }
+  std::printf("%d/%zu finished; cost: particle-steps (settling estimated as prepare.settle_min_time), %.3g in all;\n"
+              "divide by the particle-steps/s of `shearzone info` for a wall-time estimate\n",
+              finished, cases.size(), total);
+  return 0;
 }
+}  // namespace
+
+void add_study_command(CLI::App& app, CommandRegistry& reg) {
+  auto o = std::make_shared<StudyOptions>();
+  CLI::App* c = app.add_subcommand(
+      "study", "run a parametric study (X values x material cases x sweeps) locally or on Slurm; see docs/study.md");
+  c->add_option("study", o->file, "study file (TOML; see configs/study-laptop.toml)")->required();
+  c->add_option("--jobs,-j", o->jobs, "cases run at once on this machine (default: the file's jobs, else 1)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--threads,-t", o->threads,
+                "OpenMP threads per case (default: the file's threads, else cores/jobs; "
+                "with --case-index: SLURM_CPUS_PER_TASK)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--out,-o", o->out, "study directory (default: the file's out)");
+  auto* sl = c->add_flag("--slurm", o->slurm, "write a Slurm job array + collect job to STUDY_DIR/slurm/ and exit");
+  auto* ci = c->add_option("--case-index", o->case_index, "run only the case with this index (a Slurm array task)")
+                 ->check(CLI::NonNegativeNumber);
+  auto* co = c->add_flag("--collect", o->collect, "aggregate finished cases into study_results.csv/.json and figures");
+  auto* li = c->add_flag("--list", o->list, "list the cases with their index and state, and exit");
+  sl->excludes(ci)->excludes(co)->excludes(li);
+  ci->excludes(co)->excludes(li);
+  co->excludes(li);
+  c->add_flag("--no-plot", o->no_plot, "collect tables without drawing the figures");
+  c->add_flag("--restart-stale", o->restart_stale,
+              "start over cases whose directory holds a run of a different configuration");
+  c->add_flag("--quiet,-q", o->quiet, "no live progress line (event lines only)");
+  c->callback([o, &reg]() {
+    reg.action = [o]() {
+      const study::StudySpec s = study::load_study(o->file, o->out);
+      const auto cases = study::enumerate_cases(s);
+      if (o->list) return list_cases(s, cases);
+      if (o->collect) {
+        study::collect(s, cases, !o->no_plot);
+        return kExitOk;
+      }
+      if (o->slurm) {
+        for (const auto& k : cases) (void)study::plan_case(s, k, true);  // every config loads
+        const std::string path = study::write_slurm(s, cases, study::self_exe());
+        (void)path;
+        return kExitOk;
+      }
+      if (o->case_index >= 0) return study::run_case_index(s, cases, o->case_index, o->threads, o->restart_stale);
+      study::LocalOptions lo;
+      lo.jobs = o->jobs > 0 ? o->jobs : s.jobs;
+      lo.threads = o->threads > 0 ? o->threads : s.threads;
+      lo.restart_stale = o->restart_stale;
+      lo.plot = !o->no_plot;
+      lo.quiet = o->quiet;
+      return study::run_local(s, cases, lo);
+    };
+  });
+}
+
 }  // namespace shz::cli

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -16,13 +17,19 @@ struct CellGrid {
   int nx = 1, ny = 1, nz = 1;
 
   static CellGrid around(const std::vector<Vec3>& pts, double cell_size) {
+    static const std::vector<Vec3> none;
+    return around(pts, none, cell_size);
+  }
+  // Grid over the bounding box of both point sets.
+  static CellGrid around(const std::vector<Vec3>& pts, const std::vector<Vec3>& extra, double cell_size) {
     CellGrid g;
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const Vec3& p : pts) {
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-    }
-    if (pts.empty()) lo = hi = Vec3{};
+    for (const auto* set : {&pts, &extra})
+      for (const Vec3& p : *set) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+    if (pts.empty() && extra.empty()) lo = hi = Vec3{};
     g.size = cell_size;
     // Cap the number of cells (a far-flung particle must not allocate the world);
     // a coarser grid is still correct, only slower.
@@ -44,13 +51,25 @@ struct CellGrid {
 
   // Counting sort of items by cell: start[c]..start[c+1] index into `items`.
   void bin(const std::vector<Vec3>& pts, std::vector<std::int32_t>& start, std::vector<std::int32_t>& items) const {
-    start.assign(count() + 1, 0);
-    std::vector<std::int32_t> cell(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) { cell[i] = index(pts[i]); ++start[cell[i] + 1]; }
+    static const std::vector<Vec3> none;
+    std::vector<std::int32_t> cell, fill;
+    bin(pts, none, start, items, cell, fill);
+  }
+  // The same over pts followed by extra (item k >= pts.size() is extra[k - pts.size()]),
+  // with caller-held scratch so that repeated binning does not allocate.
+  void bin(const std::vector<Vec3>& pts, const std::vector<Vec3>& extra, std::vector<std::int32_t>& start,
+           std::vector<std::int32_t>& items, std::vector<std::int32_t>& cell, std::vector<std::int32_t>& fill) const {
+    const std::size_t n = pts.size(), m = n + extra.size();
+    start.assign(static_cast<std::size_t>(count()) + 1, 0);
+    cell.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      cell[i] = index(i < n ? pts[i] : extra[i - n]);
+      ++start[cell[i] + 1];
+    }
     for (std::int32_t c = 0; c < count(); ++c) start[c + 1] += start[c];
-    items.resize(pts.size());
-    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < pts.size(); ++i) items[fill[cell[i]]++] = static_cast<std::int32_t>(i);
+    items.resize(m);
+    fill.assign(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < m; ++i) items[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
 };
 

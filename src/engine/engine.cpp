@@ -21,6 +21,15 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
   return (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(ib);
 }
 
+struct RebuildScratch {
+  std::vector<std::int8_t> wrap, img;                // per particle; per image
+  std::vector<std::pair<std::uint64_t, Vec3>> old;   // histories by pair key
+  std::vector<std::int32_t> start, order, items, src, cell, fill;
+  std::vector<Vec3> img_x;                           // periodic images near the wedge faces
+  std::vector<std::vector<std::int32_t>> buf_a, buf_b;  // candidate pairs per thread
+  std::vector<std::vector<std::int8_t>> buf_k;
+};
+
 inline WallTouch touch_wall(const WallSet& ws, int wi, const Vec3& x, double R) {
   const int nf = static_cast<int>(ws.floors.size());
   return wi < nf ? ws.floors[wi].touch(x, R) : ws.cylinders[wi - nf].touch(x, R);
@@ -36,6 +45,20 @@ inline bool wall_rotates(const WallSet& ws, int wi, const Vec3& point) {
   }
   return ws.cylinders[wi - nf].omega != 0.0;
 }
+
+// Conservative pre-check: false only if the sphere certainly does not touch
+// cylinder c (r2 = x^2 + y^2 of its centre), so the square root and the full
+// touch() can be skipped for the bulk. The relative margin 1e-9 is far above
+// the rounding of touch()'s own arithmetic, so no contact is ever missed and
+// touch() decides every case that passes.
+inline bool cylinder_may_touch(const AxialCylinder& c, double r2, double R) {
+  if (c.contain_inside) {
+    const double lim = c.radius - R;
+    return !(lim > 1e-6 * c.radius && r2 < lim * lim * (1 - 1e-9));
+  }
+  const double lim = c.radius + R;
+  return !(lim > 0 && r2 > lim * lim * (1 + 1e-9));
+}
 }  // namespace
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
@@ -48,12 +71,8 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
 void Engine::ensure_forces() {
   if (have_forces_) return;
   if (need_rebuild_) rebuild();
-  compute_pair_forces();
-  // Forces only: zero-length kick.
-  const double dt = cfg_.dt;
-  cfg_.dt = 0;
-  gather_and_kick();
-  cfg_.dt = dt;
+  // Forces only: zero-length kick (and wall springs not advanced).
+  forces_and_kick(cfg_.dt, 0.0, 0.0);
   have_forces_ = true;
 }
 
@@ -65,32 +84,44 @@ void Engine::step() {
   const RotZ spin = RotZ::angle(glued_omega_ * dt);
   const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
   double max_d2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
-  for (long i = 0; i < n; ++i) {
-    const std::uint8_t m = p_.motion[i];
-    if (m == kFree) {
-      p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
-      p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
-      p_.x[i] += dt * p_.v[i];
-    } else if (m == kGluedRot) {
-      p_.x[i] = spin(p_.x[i]);
-      p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
-      p_.w[i] = {0, 0, glued_omega_};
+  // One parallel region per step unless the list must be rebuilt: drift, then
+  // (all threads see the reduced displacement after the loop's barrier)
+  // either the forces right away or, outside the region, rebuild + forces.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) reduction(max : max_d2)
+    for (long i = 0; i < n; ++i) {
+      const std::uint8_t m = p_.motion[i];
+      if (m == kFree) {
+        p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+        p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
+        p_.x[i] += dt * p_.v[i];
+      } else if (m == kGluedRot) {
+        p_.x[i] = spin(p_.x[i]);
+        p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
+        p_.w[i] = {0, 0, glued_omega_};
+      }
+      const double d2 = norm2(p_.x[i] - x_ref_[i]);
+      if (d2 > max_d2) max_d2 = d2;
     }
-    const double d2 = norm2(p_.x[i] - x_ref_[i]);
-    if (d2 > max_d2) max_d2 = d2;
+    if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h);
   }
-  if (max_d2 > half_skin2 || need_rebuild_) rebuild();
-  compute_pair_forces();
-  gather_and_kick();
+  if (max_d2 > half_skin2 || need_rebuild_) {
+    rebuild();
+    forces_and_kick(dt, dt, h);
+  }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt;
 }
 
 void Engine::rebuild() {
   const std::size_t n = p_.size();
+  // Temporaries of the rebuild (freed at the end: a rebuild every ~100 steps
+  // makes their allocation negligible, and keeping them would add ~40 % to the
+  // memory held between rebuilds).
+  RebuildScratch s;
   // 1. Wrap into the wedge; everything vectorial turns with the particle.
-  std::vector<std::int8_t> wrap(n, 0);
+  s.wrap.assign(n, 0);
   if (wedge_.periodic()) {
     for (std::size_t i = 0; i < n; ++i) {
       const int k = wedge_.wrap_count(p_.x[i]);
@@ -102,68 +133,84 @@ void Engine::rebuild() {
       p_.f[i] = r(p_.f[i]);
       p_.t[i] = r(p_.t[i]);
       for (auto& hw : p_.wall_history) hw[i] = r(hw[i]);
-      wrap[i] = static_cast<std::int8_t>(k);
+      s.wrap[i] = static_cast<std::int8_t>(k);
     }
   }
   // 2. Keep the histories of touching pairs, keyed by persistent ids.
-  std::vector<std::pair<std::uint64_t, Vec3>> old;
-  old.reserve(pairs_.size());
+  s.old.reserve(pairs_.size());
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     if (pairs_.history[q] == Vec3{}) continue;
     const int a = pairs_.a[q];
-    const RotZ r = wedge_.rotation(wrap[a]);
-    old.emplace_back(pair_key(p_.id[a], p_.id[pairs_.b[q]]), r(pairs_.history[q]));
+    const RotZ r = wedge_.rotation(s.wrap[a]);
+    s.old.emplace_back(pair_key(p_.id[a], p_.id[pairs_.b[q]]), r(pairs_.history[q]));
   }
-  std::sort(old.begin(), old.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+  std::sort(s.old.begin(), s.old.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
 
   double r_max = 0;
   for (double R : p_.radius) r_max = std::max(r_max, R);
   const double cut_cell = 2 * r_max + cfg_.skin;
 
   // 3. Re-sort particles by cell now and then, for memory locality.
+  s.img_x.clear();
   if (rebuilds_ % std::max(1, cfg_.sort_every) == 0) {
     const CellGrid g = CellGrid::around(p_.x, cut_cell);
-    std::vector<std::int32_t> start, order;
-    g.bin(p_.x, start, order);
-    p_.permute(order);
+    g.bin(p_.x, s.img_x, s.start, s.order, s.cell, s.fill);
+    p_.permute(s.order);
   }
 
-  // 4. Periodic images of particles near the wedge faces.
-  std::vector<Vec3> pos(p_.x);
-  std::vector<std::int32_t> src(n);
-  std::vector<std::int8_t> img(n, 0);
-  for (std::size_t i = 0; i < n; ++i) src[i] = static_cast<std::int32_t>(i);
+  // 4. Periodic images of particles near the wedge faces; item k of the grid
+  // is particle k for k < n and image k - n after that.
+  s.src.clear();
+  s.img.clear();
   if (wedge_.periodic()) {
-    const double c = std::cos(wedge_.angle), s = std::sin(wedge_.angle);
+    const double c = std::cos(wedge_.angle), sn = std::sin(wedge_.angle);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& x = p_.x[i];
       const double d0 = x.y;                 // distance to the face theta = 0
-      const double d1 = s * x.x - c * x.y;   // distance to the face theta = alpha
+      const double d1 = sn * x.x - c * x.y;  // distance to the face theta = alpha
       const double r2 = x.x * x.x + x.y * x.y;
-      if (d0 < cut_cell || r2 < cut_cell * cut_cell) { pos.push_back(rot_plus_(x)); src.push_back(i); img.push_back(1); }
-      if (d1 < cut_cell || r2 < cut_cell * cut_cell) { pos.push_back(rot_minus_(x)); src.push_back(i); img.push_back(-1); }
+      if (d0 < cut_cell || r2 < cut_cell * cut_cell) {
+        s.img_x.push_back(rot_plus_(x)); s.src.push_back(static_cast<std::int32_t>(i)); s.img.push_back(1);
+      }
+      if (d1 < cut_cell || r2 < cut_cell * cut_cell) {
+        s.img_x.push_back(rot_minus_(x)); s.src.push_back(static_cast<std::int32_t>(i)); s.img.push_back(-1);
+      }
     }
   }
-  const CellGrid g = CellGrid::around(pos, cut_cell);
-  std::vector<std::int32_t> start, items;
-  g.bin(pos, start, items);
+  const CellGrid g = CellGrid::around(p_.x, s.img_x, cut_cell);
+  g.bin(p_.x, s.img_x, s.start, s.items, s.cell, s.fill);
 
   // 5. Candidate pairs, per particle in index order; per-thread buffers over
   // contiguous chunks concatenate to the same list for any thread count.
   const int nth = omp_get_max_threads();
-  std::vector<std::vector<std::int32_t>> buf_a(nth), buf_b(nth);
-  std::vector<std::vector<std::int8_t>> buf_k(nth);
+  s.buf_a.resize(nth);
+  s.buf_b.resize(nth);
+  s.buf_k.resize(nth);
   const long ln = static_cast<long>(n);
+  const std::int32_t* start = s.start.data();
+  const std::int32_t* items = s.items.data();
+  const std::int32_t* src = s.src.data();
+  const std::int8_t* img = s.img.data();
+  const Vec3* img_x = s.img_x.data();
+  const double skin = cfg_.skin;
 #pragma omp parallel num_threads(nth)
   {
     const int tid = omp_get_thread_num();
     const int tn = omp_get_num_threads();
     const long lo = ln * tid / tn, hi = ln * (tid + 1) / tn;
-    auto& ba = buf_a[tid];
-    auto& bb = buf_b[tid];
-    auto& bk = buf_k[tid];
+    auto& ba = s.buf_a[tid];
+    auto& bb = s.buf_b[tid];
+    auto& bk = s.buf_k[tid];
+    // The last list's size is a good guess: candidates change little per rebuild.
+    const std::size_t guess = pairs_.size() * 11 / (10 * static_cast<std::size_t>(tn)) + 16;
+    ba.reserve(guess);
+    bb.reserve(guess);
+    bk.reserve(guess);
     for (long i = lo; i < hi; ++i) {
       const Vec3 xi = p_.x[i];
+      const double Ri = p_.radius[i];
+      const bool free_i = p_.motion[i] == kFree;
+      const std::int64_t id_i = p_.id[i];
       const int cx = g.cx(xi.x), cy = g.cy(xi.y), cz = g.cz(xi.z);
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
@@ -175,22 +222,25 @@ void Engine::rebuild() {
             const int x = cx + dx;
             if (x < 0 || x >= g.nx) continue;
             const int c = (z * g.ny + y) * g.nx + x;
-            for (int s = start[c]; s < start[c + 1]; ++s) {
-              const int e = items[s];
-              const int j = src[e];
-              if (img[e] == 0) {
+            for (int t = start[c]; t < start[c + 1]; ++t) {
+              const int e = items[t];
+              const bool is_img = e >= ln;
+              const int j = is_img ? src[e - ln] : e;
+              const int k = is_img ? img[e - ln] : 0;
+              if (k == 0) {
                 if (j <= i) continue;
-              } else if (j == i || p_.id[i] > p_.id[j]) {
+              } else if (j == i || id_i > p_.id[j]) {
                 continue;
               }
-              if (p_.motion[i] != kFree && p_.motion[j] != kFree) continue;
-              const double rc = p_.radius[i] + p_.radius[j] + cfg_.skin;
-              if (norm2(pos[e] - xi) > rc * rc) continue;
+              if (!free_i && p_.motion[j] != kFree) continue;
+              const double rc = Ri + p_.radius[j] + skin;
+              const Vec3& xj = is_img ? img_x[e - ln] : p_.x[e];
+              if (norm2(xj - xi) > rc * rc) continue;
               // a = smaller id (history frame), b = partner.
-              if (img[e] == 0 && p_.id[i] > p_.id[j]) {
+              if (k == 0 && id_i > p_.id[j]) {
                 ba.push_back(j); bb.push_back(static_cast<std::int32_t>(i)); bk.push_back(0);
               } else {
-                ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(j); bk.push_back(img[e]);
+                ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(j); bk.push_back(static_cast<std::int8_t>(k));
               }
             }
           }
@@ -198,124 +248,201 @@ void Engine::rebuild() {
       }
     }
   }
-  PairList np;
+  // The new list reuses the old one's storage.
+  PairList& np = pairs_;
+  std::size_t total = 0;
+  for (int t = 0; t < nth; ++t) total += s.buf_a[t].size();
+  np.a.clear();
+  np.b.clear();
+  np.image.clear();
+  np.a.reserve(total);
+  np.b.reserve(total);
+  np.image.reserve(total);
   for (int t = 0; t < nth; ++t) {
-    np.a.insert(np.a.end(), buf_a[t].begin(), buf_a[t].end());
-    np.b.insert(np.b.end(), buf_b[t].begin(), buf_b[t].end());
-    np.image.insert(np.image.end(), buf_k[t].begin(), buf_k[t].end());
+    np.a.insert(np.a.end(), s.buf_a[t].begin(), s.buf_a[t].end());
+    np.b.insert(np.b.end(), s.buf_b[t].begin(), s.buf_b[t].end());
+    np.image.insert(np.image.end(), s.buf_k[t].begin(), s.buf_k[t].end());
   }
   // 6. Carry histories over.
   np.history.assign(np.a.size(), Vec3{});
-  if (!old.empty()) {
+  if (!s.old.empty()) {
     for (std::size_t q = 0; q < np.a.size(); ++q) {
       const std::uint64_t key = pair_key(p_.id[np.a[q]], p_.id[np.b[q]]);
-      auto it = std::lower_bound(old.begin(), old.end(), key, [](const auto& u, std::uint64_t k) { return u.first < k; });
-      if (it != old.end() && it->first == key) np.history[q] = it->second;
+      auto it = std::lower_bound(s.old.begin(), s.old.end(), key,
+                                 [](const auto& u, std::uint64_t k) { return u.first < k; });
+      if (it != s.old.end() && it->first == key) np.history[q] = it->second;
     }
   }
   np.resize_results();
-  np.build_gather(n);
-  pairs_ = std::move(np);
+  np.build_gather(n, s.fill);
   x_ref_ = p_.x;
   disk_torque_.assign(n, 0.0);
-  for (auto& wf : wall_force_) wf.assign(n, Vec3{});
+  for (int wi = 0; wi < kMaxWalls; ++wi) {
+    if (wi < walls_.count()) wall_force_[wi].assign(n, Vec3{});
+    else wall_force_[wi].clear();
+  }
+  wall_touch_.assign(n, 0xFF);  // indices changed: every wall entry may be nonzero
   ++rebuilds_;
   need_rebuild_ = false;
 }
 
-void Engine::compute_pair_forces() {
-  const long np = static_cast<long>(pairs_.size());
-  const double dt = cfg_.dt;
-  const int ns = table_.size();
-#pragma omp parallel for schedule(static)
-  for (long q = 0; q < np; ++q) {
-    const int a = pairs_.a[q], b = pairs_.b[q];
-    SphereState sa{p_.x[a], p_.v[a], p_.w[a], p_.radius[a]};
-    SphereState sb{p_.x[b], p_.v[b], p_.w[b], p_.radius[b]};
-    const int k = pairs_.image[q];
-    if (k != 0) {
-      const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
-      sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
-    }
-    const PairParams& pp = table_.pair(p_.species[a], p_.species[b]);
-    (void)ns;
-    const PairContactResult res = sphere_contact(sa, sb, pp, pairs_.history[q], dt);
-    pairs_.overlap[q] = res.xi;
-    if (res.xi <= 0) {
-      pairs_.force[q] = {};
-      pairs_.torque_a[q] = {};
-      pairs_.torque_b[q] = {};
-      pairs_.history[q] = {};
-    } else {
-      pairs_.force[q] = res.c.force;
-      pairs_.torque_a[q] = res.torque_i;
-      pairs_.torque_b[q] = res.torque_j;
-      pairs_.history[q] = res.c.history;
-    }
-  }
+void Engine::forces_and_kick(double pair_dt, double wall_dt, double h) {
+#pragma omp parallel
+  forces_body(pair_dt, wall_dt, h);
 }
 
-void Engine::gather_and_kick() {
+void Engine::forces_body(double pair_dt, double wall_dt, double h) {
+  const long np = static_cast<long>(pairs_.size());
   const long n = static_cast<long>(p_.size());
-  const double dt = cfg_.dt;
-  const double h = 0.5 * dt;
   const int nw = walls_.count();
+  const int nf = static_cast<int>(walls_.floors.size());
   const Vec3 g = cfg_.gravity;
   const double damp = cfg_.damping;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    Vec3 f{}, t{};
-    for (int e = pairs_.offset[i]; e < pairs_.offset[i + 1]; ++e) {
-      const int code = pairs_.entry[e];
-      const int q = code >> 1;
-      if ((code & 1) == 0) {
-        f += pairs_.force[q];
-        t += pairs_.torque_a[q];
-      } else {
-        const int k = pairs_.image[q];
+  // Raw pointers: the loops below are the hot path, and this spares the
+  // compiler from reloading vector bounds after every store.
+  const std::int32_t* pa = pairs_.a.data();
+  const std::int32_t* pb = pairs_.b.data();
+  const std::int8_t* pimg = pairs_.image.data();
+  Vec3* pforce = pairs_.force.data();
+  Vec3* pnxf = pairs_.nxf.data();
+  Vec3* phist = pairs_.history.data();
+  double* pover = pairs_.overlap.data();
+  const std::int32_t* offset = pairs_.offset.data();
+  const std::int32_t* entry = pairs_.entry.data();
+  const Vec3* x = p_.x.data();
+  Vec3* v = p_.v.data();
+  Vec3* w = p_.w.data();
+  const double* radius = p_.radius.data();
+  const std::int32_t* species = p_.species.data();
+  const std::uint8_t* motion = p_.motion.data();
+  Vec3* pf = p_.f.data();
+  Vec3* pt = p_.t.data();
+  {
+    // On one thread the pair loop adds each pair's force and torques straight
+    // into the particles' accumulators (p_.f, p_.t, from +0). Pairs are visited
+    // in the order of q, which is the order of every particle's gather entries,
+    // so the sums are bit-identical to the gather used on several threads.
+    // (Pairs that are apart contribute exact zeros, skipping them changes no
+    // bit: an accumulator that starts at +0 never becomes -0.)
+    const bool scatter = omp_get_num_threads() == 1;
+    if (scatter)
+      for (long i = 0; i < n; ++i) { pf[i] = Vec3{}; pt[i] = Vec3{}; }
+    // Pair forces. Apart: xi and zeros (skipped when already zero, see
+    // PairList). Touching: the contact law; the torques -R (n x f_t) are
+    // formed in the gather, exactly as sphere_contact forms them.
+#pragma omp for schedule(static)
+    for (long q = 0; q < np; ++q) {
+      const int a = pa[q], b = pb[q];
+      SphereState sa{x[a], v[a], w[a], radius[a]};
+      SphereState sb{x[b], v[b], w[b], radius[b]};
+      const int k = pimg[q];
+      if (k != 0) {
+        const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
+        sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
+      }
+      // The steps of sphere_contact (contact_law.hpp), called one by one so
+      // that nothing is computed or zeroed for pairs that are apart.
+      const ContactKinematics kin = sphere_kinematics(sa, sb);
+      if (kin.xi <= 0) {
+        if (pover[q] >= 0) {
+          pforce[q] = {};
+          pnxf[q] = {};
+          phist[q] = {};
+        }
+        pover[q] = kin.xi;
+        continue;
+      }
+      const PairParams& pp = table_.pair(species[a], species[b]);
+      const ContactForce c = contact_force(kin, pp, phist[q], pair_dt);
+      const Vec3 nxf = cross(kin.n, c.f_t);
+      pover[q] = kin.xi;
+      pforce[q] = c.force;
+      pnxf[q] = nxf;
+      phist[q] = c.history;
+      if (scatter) {
+        pf[a] += c.force;
+        pt[a] += (-sa.R) * nxf;
         if (k == 0) {
-          f -= pairs_.force[q];
-          t += pairs_.torque_b[q];
+          pf[b] -= c.force;
+          pt[b] += (-sb.R) * nxf;
         } else {
           const RotZ& back = k > 0 ? rot_minus_ : rot_plus_;
-          f -= back(pairs_.force[q]);
-          t += back(pairs_.torque_b[q]);
+          pf[b] -= back(c.force);
+          pt[b] += back((-sb.R) * nxf);
         }
       }
     }
-    const std::uint8_t m = p_.motion[i];
-    double disk_tz = 0;
-    if (m == kFree) {
-      const SphereState s{p_.x[i], p_.v[i], p_.w[i], p_.radius[i]};
-      const PairParams& wp = table_.wall(p_.species[i]);
-      for (int wi = 0; wi < nw; ++wi) {
-        const WallTouch wt = touch_wall(walls_, wi, s.x, s.R);
-        if (wt.xi <= 0) {
-          p_.wall_history[wi][i] = {};
-          wall_force_[wi][i] = {};
-          continue;
+    // Per particle: gather (fixed order), walls, gravity, damping, half kick.
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      const double R = radius[i];
+      Vec3 f{}, t{};
+      if (scatter) {
+        f = pf[i];
+        t = pt[i];
+      } else {
+        for (int e = offset[i]; e < offset[i + 1]; ++e) {
+        const int code = entry[e];
+        const int q = code >> 2;
+        const Vec3 F = pforce[q];
+        const Vec3 T = (-R) * pnxf[q];  // torque of pair q on this particle (own frame of the pair)
+        if ((code & 2) == 0) {
+          // f -= F is f += (-F) bit for bit; negation is exact.
+          f += (code & 1) ? -F : F;
+          t += T;
+        } else {
+          const RotZ& back = pimg[q] > 0 ? rot_minus_ : rot_plus_;
+          f -= back(F);
+          t += back(T);
         }
-        const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], dt);
-        p_.wall_history[wi][i] = r.c.history;
-        wall_force_[wi][i] = r.c.force;
-        f += r.c.force;
-        t += r.torque;
-        if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
+        }
       }
-      f += p_.mass[i] * g;
-      if (damp != 0) f -= (damp * p_.mass[i]) * p_.v[i];
-      p_.f[i] = f;
-      p_.t[i] = t;
-      p_.v[i] += (h * p_.inv_mass[i]) * f;
-      p_.w[i] += (h * p_.inv_inertia[i]) * t;
-    } else {
-      // Glued particles move rigidly; what the free ones push on them is the
-      // load on the disk (rotating group) or on the still floor.
-      if (m == kGluedRot) disk_tz = cross(p_.x[i], f).z + t.z;
-      p_.f[i] = f;
-      p_.t[i] = t;
+      const std::uint8_t m = motion[i];
+      double disk_tz = 0;
+      if (m == kFree) {
+        const SphereState s{x[i], v[i], w[i], R};
+        const PairParams& wp = table_.wall(species[i]);
+        const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
+        const std::uint8_t was = wall_touch_[i];
+        std::uint8_t now = 0;
+        for (int wi = 0; wi < nw; ++wi) {
+          WallTouch wt;
+          if (wi < nf) {
+            wt = walls_.floors[wi].touch(s.x, R);
+          } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
+            wt = walls_.cylinders[wi - nf].touch(s.x, R);
+          }
+          if (wt.xi <= 0) {
+            if (was & (1u << wi)) {
+              p_.wall_history[wi][i] = {};
+              wall_force_[wi][i] = {};
+            }
+            continue;
+          }
+          now |= static_cast<std::uint8_t>(1u << wi);
+          const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], wall_dt);
+          p_.wall_history[wi][i] = r.c.history;
+          wall_force_[wi][i] = r.c.force;
+          f += r.c.force;
+          t += r.torque;
+          if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
+        }
+        wall_touch_[i] = now;
+        f += p_.mass[i] * g;
+        if (damp != 0) f -= (damp * p_.mass[i]) * v[i];
+        p_.f[i] = f;
+        p_.t[i] = t;
+        v[i] += (h * p_.inv_mass[i]) * f;
+        w[i] += (h * p_.inv_inertia[i]) * t;
+      } else {
+        // Glued particles move rigidly; what the free ones push on them is the
+        // load on the disk (rotating group) or on the still floor.
+        if (m == kGluedRot) disk_tz = cross(x[i], f).z + t.z;
+        p_.f[i] = f;
+        p_.t[i] = t;
+      }
+      disk_torque_[i] = disk_tz;
     }
-    disk_torque_[i] = disk_tz;
   }
 }
 
@@ -351,12 +478,12 @@ std::size_t Engine::memory_bytes() const {
   std::size_t b = bytes_of(p_.id) + bytes_of(p_.species) + bytes_of(p_.motion) + bytes_of(p_.radius) +
                   bytes_of(p_.mass) + bytes_of(p_.inv_mass) + bytes_of(p_.inv_inertia) + bytes_of(p_.x) +
                   bytes_of(p_.v) + bytes_of(p_.w) + bytes_of(p_.f) + bytes_of(p_.t) + bytes_of(x_ref_) +
-                  bytes_of(disk_torque_);
+                  bytes_of(disk_torque_) + bytes_of(wall_touch_);
   for (const auto& h : p_.wall_history) b += bytes_of(h);
   for (const auto& h : wall_force_) b += bytes_of(h);
   b += bytes_of(pairs_.a) + bytes_of(pairs_.b) + bytes_of(pairs_.image) + bytes_of(pairs_.history) +
-       bytes_of(pairs_.force) + bytes_of(pairs_.torque_a) + bytes_of(pairs_.torque_b) + bytes_of(pairs_.overlap) +
-       bytes_of(pairs_.offset) + bytes_of(pairs_.entry);
+       bytes_of(pairs_.force) + bytes_of(pairs_.nxf) + bytes_of(pairs_.overlap) + bytes_of(pairs_.offset) +
+       bytes_of(pairs_.entry);
   return b;
 }
 
@@ -383,10 +510,11 @@ HealthReport Engine::health(double max_overlap_over_d, double escape_radius, dou
   for (std::size_t q = 0; q < pairs_.size() && h.ok; ++q) {
     const int a = pairs_.a[q], b = pairs_.b[q];
     const double d = 2 * std::min(p_.radius[a], p_.radius[b]);
-    if (pairs_.overlap[q] > max_overlap_over_d * d) {
+    const double limit = max_overlap_over_d;
+    if (pairs_.overlap[q] > limit * d) {
       std::ostringstream os;
       os << "overlap " << pairs_.overlap[q] / d << " d between particles " << p_.id[a] << " and " << p_.id[b]
-         << " exceeds the limit " << max_overlap_over_d
+         << " exceeds the limit " << limit
          << " d (likely cause: time step too large or particles too soft for the load)";
       fail(a, os.str());
     }
@@ -454,8 +582,7 @@ DataBundle Engine::save() const {
   b.i64["engine/pair_image"] = cast_vec<std::int64_t>(pairs_.image);
   put_vec3(b, "engine/pair_history", pairs_.history);
   put_vec3(b, "engine/pair_force", pairs_.force);
-  put_vec3(b, "engine/pair_torque_a", pairs_.torque_a);
-  put_vec3(b, "engine/pair_torque_b", pairs_.torque_b);
+  put_vec3(b, "engine/pair_nxf", pairs_.nxf);
   b.f64["engine/pair_overlap"] = pairs_.overlap;
   b.f64["engine/disk_torque"] = disk_torque_;
   for (int wi = 0; wi < kMaxWalls; ++wi) put_vec3(b, "engine/wall_force_" + std::to_string(wi), wall_force_[wi]);
@@ -494,16 +621,26 @@ void Engine::restore(const DataBundle& b) {
   pl.image = cast_vec<std::int8_t>(b.ints("engine/pair_image"));
   pl.history = get_vec3(b, "engine/pair_history");
   pl.force = get_vec3(b, "engine/pair_force");
-  pl.torque_a = get_vec3(b, "engine/pair_torque_a");
-  pl.torque_b = get_vec3(b, "engine/pair_torque_b");
+  // n x f_t of the last step; checkpoints written before it was stored carry
+  // the torques instead, which the engine never reads back (the next step
+  // recomputes every pair): zeros do.
+  if (b.f64.count("engine/pair_nxf")) pl.nxf = get_vec3(b, "engine/pair_nxf");
+  else pl.nxf.assign(pl.a.size(), Vec3{});
   pl.overlap = b.doubles("engine/pair_overlap");
   for (std::size_t q = 0; q < pl.a.size(); ++q)
     if (pl.a[q] < 0 || pl.b[q] < 0 || static_cast<std::size_t>(pl.a[q]) >= n || static_cast<std::size_t>(pl.b[q]) >= n)
       throw std::runtime_error("engine state: pair index out of range");
+  const std::size_t np = pl.a.size();
+  if (pl.b.size() != np || pl.image.size() != np || pl.history.size() != np || pl.force.size() != np ||
+      pl.nxf.size() != np || pl.overlap.size() != np)
+    throw std::runtime_error("engine state: inconsistent pair arrays");
   pl.build_gather(n);
   pairs_ = std::move(pl);
   disk_torque_ = b.doubles("engine/disk_torque");
   for (int wi = 0; wi < kMaxWalls; ++wi) wall_force_[wi] = get_vec3(b, "engine/wall_force_" + std::to_string(wi));
+  for (int wi = 0; wi < walls_.count(); ++wi)
+    if (wall_force_[wi].size() != n) wall_force_[wi].assign(n, Vec3{});
+  wall_touch_.assign(n, 0xFF);
   const auto& wo = b.doubles("engine/wall_omega");
   std::size_t k = 0;
   for (auto& fl : walls_.floors) { fl.omega_inner = wo.at(k++); fl.omega_outer = wo.at(k++); }

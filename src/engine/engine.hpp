@@ -76,8 +76,12 @@ class Engine {
 
  private:
   void rebuild();
-  void compute_pair_forces();
-  void gather_and_kick();
+  // Pair forces (tangential springs advanced by pair_dt), then per particle:
+  // gather, walls (springs advanced by wall_dt), gravity, damping and the
+  // half kick v += h F / m. forces_and_kick opens a parallel region;
+  // forces_body is its content, to be called by every thread of a team.
+  void forces_and_kick(double pair_dt, double wall_dt, double h);
+  void forces_body(double pair_dt, double wall_dt, double h);
   void ensure_forces();
 
   Particles p_;
@@ -89,6 +93,9 @@ class Engine {
   std::vector<Vec3> x_ref_;
   std::vector<double> disk_torque_;   // per particle, last step
   std::array<std::vector<Vec3>, kMaxWalls> wall_force_;  // per wall and particle, last step (analysis)
+  // Bit w set: particle may touch wall w (its wall_force_ / wall_history may be
+  // nonzero). Clear bits let the wall loop skip rewriting zeros every step.
+  std::vector<std::uint8_t> wall_touch_;
   RotZ rot_plus_, rot_minus_;
   double glued_omega_ = 0;
   double time_ = 0;
@@ -96,6 +103,7 @@ class Engine {
   long rebuilds_ = 0;
   bool need_rebuild_ = true;
   bool have_forces_ = false;
+
 };
 
 // Calls f(i, j, force_on_i, a_point, b_point) for every touching pair (j = index

@@ -5,6 +5,10 @@
 // angles to meet a. Forces are computed per pair and then gathered per
 // particle through a CSR table, so no two threads ever write the same memory
 // and the summation order is fixed: results do not depend on the thread count.
+//
+// Invariant kept by the engine: overlap[p] < 0 (apart at the last force
+// evaluation) implies force, nxf and history of p are zero, so pairs that stay
+// apart are not rewritten every step. A fresh list has overlap = 0 (unknown).
 #include <cstdint>
 #include <vector>
 
@@ -16,21 +20,27 @@ struct PairList {
   std::vector<std::int32_t> a, b;
   std::vector<std::int8_t> image;
   std::vector<Vec3> history;           // elastic tangential force on a, a's frame
-  // results of the current step (force and torques in a's frame)
-  std::vector<Vec3> force, torque_a, torque_b;
+  // results of the current step, in a's frame: force on a, and n x f_t, from
+  // which the torques follow as -R_a (n x f_t) on a and -R_b (n x f_t) on b
+  std::vector<Vec3> force, nxf;
   std::vector<double> overlap;         // xi; <= 0 when apart
   // gather table: pairs touching particle i are entry[offset[i] .. offset[i+1]),
-  // each coded as 2 * pair + (0 if i is a, 1 if i is b)
+  // each coded as 4 * pair + side, side = 0 if i is a, 1 if i is b, 3 if i is b
+  // and b meets a through a wedge image (its force must be rotated back)
   std::vector<std::int32_t> offset, entry;
 
   std::size_t size() const { return a.size(); }
   void resize_results() {
     force.assign(a.size(), {});
-    torque_a.assign(a.size(), {});
-    torque_b.assign(a.size(), {});
-    overlap.assign(a.size(), -1.0);
+    nxf.assign(a.size(), {});
+    overlap.assign(a.size(), 0.0);
   }
-  void build_gather(std::size_t n_particles);
+  // `fill` is scratch (kept by the caller to avoid reallocating every rebuild).
+  void build_gather(std::size_t n_particles, std::vector<std::int32_t>& fill);
+  void build_gather(std::size_t n_particles) {
+    std::vector<std::int32_t> fill;
+    build_gather(n_particles, fill);
+  }
 };
 
 }  // namespace shz

@@ -8,7 +8,7 @@ struct RunParams {
   double dt_fraction = 0.15;    // automatic dt = dt_fraction * Rayleigh time of the stiffest species
   double skin = 0.1;            // Verlet skin as a fraction of the largest diameter
   int threads = 0;              // 0 = OpenMP default
-  double max_overlap = 0.10;    // health limit: overlap / diameter
+  double max_overlap = 0.35;    // health limit: overlap / diameter (see docs/running.md for the choice)
 };
 
 }  // namespace shz

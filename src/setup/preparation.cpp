@@ -54,6 +54,11 @@ GlueResult glue_floor_layer(Engine& e, const ShearCell& cell, double gap_fractio
     if (p.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
     if (p.x[i].z - p.radius[i] >= gap_fraction * 2 * p.radius[i]) continue;
     const double r2 = p.x[i].x * p.x[i].x + p.x[i].y * p.x[i].y;
+    // A particle straddling the split stays free: glued to either side it
+    // would pass through the glued particles of the other side and crush the
+    // free particles caught between them (seen with the soft species).
+    const double r = std::sqrt(r2), R = p.radius[i];
+    if (std::abs(r - cell.params.split_radius) < R) continue;
     const bool rot = r2 < rs2;
     p.motion[i] = static_cast<std::uint8_t>(rot ? Motion::GluedRotating : Motion::GluedStatic);
     p.v[i] = {};

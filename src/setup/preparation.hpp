@@ -24,7 +24,8 @@ double measure_filling_height(const Particles& p, const ShearCell& cell, double 
 
 struct GlueResult { long rotating = 0, still = 0; };
 // Glue every free particle whose bottom is within gap_fraction * d of the floor:
-// inside R_s it will turn with the disk, outside it stays still.
+// inside R_s it will turn with the disk, outside it stays still; particles
+// straddling the split radius are left free.
 GlueResult glue_floor_layer(Engine& e, const ShearCell& cell, double gap_fraction);
 
 }  // namespace shz

@@ -11,11 +11,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The uninterrupted reference run, computed once.
+// The uninterrupted reference run, computed once per test process. Runs use
+// one thread: ctest runs tests in parallel, and oversubscribed OpenMP
+// threads spin; the digest is thread-count independent anyway.
 const std::string& reference_digest() {
   static const std::string d = [] {
     const std::string dir = fresh_dir("ref");
-    const CmdResult r = run_cli("run " + tiny_config() + " --out " + dir + " --quiet");
+    const CmdResult r = run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1");
     EXPECT_EQ(r.code, 0) << r.out;
     return digest_of(dir);
   }();
@@ -26,8 +28,8 @@ const std::string& reference_digest() {
 // plus `extra_ms`, then sends `sig`.
 int interrupted_run(const std::string& dir, int sig, int extra_ms, std::string* out) {
   const std::string log = dir + ".log";
-  const pid_t pid = spawn_cli({"run", tiny_config(), "--out", dir, "--quiet"}, log);
-  const bool shearing = wait_for_file(dir + "/results.json", pid, 120);
+  const pid_t pid = spawn_cli({"run", tiny_config(), "--out", dir, "--quiet", "--threads", "1"}, log);
+  const bool shearing = wait_for_file(dir + "/results.json", pid, 600);
   EXPECT_TRUE(shearing) << read_file(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
   kill(pid, sig);
@@ -46,7 +48,7 @@ TEST(ResumeSlow, SigkillDuringShearResumesBitIdentical) {
   if (code == 0) GTEST_SKIP() << "run finished before the kill (machine too fast for the delay)";
   EXPECT_EQ(code, 128 + SIGKILL);
   EXPECT_TRUE(digest_of(dir).empty());  // it really did not finish
-  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  const CmdResult r = run_cli("resume " + dir + " --quiet --threads 1");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(digest_of(dir), ref) << "kill after " << delay << " ms";
 }
@@ -59,7 +61,7 @@ TEST(ResumeSlow, SigtermWritesCheckpointAndResumesIdentically) {
   if (code == 0) GTEST_SKIP() << "run finished before the signal";
   EXPECT_EQ(code, 130) << out;
   EXPECT_NE(out.find("shearzone resume"), std::string::npos) << out;  // tells how to resume
-  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  const CmdResult r = run_cli("resume " + dir + " --quiet --threads 1");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(digest_of(dir), ref);
 }
@@ -80,7 +82,7 @@ TEST(ResumeSlow, DamagedNewestCheckpointFallsBackToPrevious) {
     const char junk[16] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
     f.write(junk, sizeof junk);
   }
-  const CmdResult r = run_cli("resume " + dir + " --quiet");
+  const CmdResult r = run_cli("resume " + dir + " --quiet --threads 1");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("unusable"), std::string::npos) << r.out;  // says it fell back
   EXPECT_EQ(digest_of(dir), ref);
@@ -88,14 +90,14 @@ TEST(ResumeSlow, DamagedNewestCheckpointFallsBackToPrevious) {
 
 TEST(ResumeSlow, ResumeRefusesPhysicsChangeButExtendsLambda) {
   const std::string dir = fresh_dir("extend");
-  ASSERT_EQ(run_cli("run " + tiny_config() + " --out " + dir + " --quiet --set run.lambda_end=0.2").code, 0);
+  ASSERT_EQ(run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1 --set run.lambda_end=0.2").code, 0);
   const std::string before = read_file(dir + "/results.json");
-  const CmdResult bad = run_cli("resume " + dir + " --quiet --set species.A.friction=0.3");
+  const CmdResult bad = run_cli("resume " + dir + " --quiet --threads 1 --set species.A.friction=0.3");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("species.A.friction"), std::string::npos) << bad.out;
   EXPECT_EQ(read_file(dir + "/results.json"), before);  // nothing touched
   // Extending lambda_end continues the same trajectory: equal to a run to 0.4.
-  const CmdResult ext = run_cli("resume " + dir + " --quiet --set run.lambda_end=0.4");
+  const CmdResult ext = run_cli("resume " + dir + " --quiet --threads 1 --set run.lambda_end=0.4");
   ASSERT_EQ(ext.code, 0) << ext.out;
   EXPECT_EQ(digest_of(dir), reference_digest());
 }

@@ -1,0 +1,468 @@
+// `make bench`: a fixed, deterministic sheared-cell workload.
+//
+// The quick preset's model (30-degree periodic wedge of the paper's cell,
+// X = 0.5, real materials) is inserted and settled with the engine exactly as
+// the driver does it (insert_random, settling damping, glue_floor_layer, disk
+// drive), then N shear steps are timed on 1 thread and on all threads from the
+// same saved state. Prints particles, pairs, steps, wall seconds,
+// particle-steps/s, steps per rebuild and bytes per particle, and checks that
+// both thread counts end with the same state digest.
+//
+// Options (see --help): --threads, --steps, --repeat, --json, --set KEY=VALUE,
+// --full-cell (also time the 12x-replicated full cell that bench/lammps runs),
+// --write-lammps FILE (dump that full-cell packing for LAMMPS), --micro
+// (Google Benchmark micro-benchmarks of the contact law; further arguments go
+// to Google Benchmark).
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/model.hpp"
+#include "contact/contact_law.hpp"
+#include "core/constants.hpp"
+#include "core/rng.hpp"
+#include "engine/engine.hpp"
+#include "io/config_loader.hpp"
+#include "setup/insertion.hpp"
+#include "setup/preparation.hpp"
+
+namespace {
+
+using namespace shz;
+
+struct Options {
+  int threads = 0;              // "all threads"; 0 = omp_get_max_threads()
+  long steps = 20000;
+  long full_steps = 2000;       // for --full-cell
+  int repeat = 1;
+  bool json = false;
+  bool full_cell = false;
+  bool micro = false;
+  bool only_all = false;        // skip the 1-thread timing
+  double settle_energy = 1e-5;  // KE / (m g d) at which settling stops (the preset's 1e-7 takes longer)
+  std::string lammps_file;
+  std::vector<std::string> overrides;
+  std::vector<char*> bench_args;
+};
+
+void usage() {
+  std::cout <<
+      "bench_shear_cell [options]\n"
+      "  --threads N        thread count of the 'all threads' timing (default: OpenMP default)\n"
+      "  --steps N          shear steps timed (default 20000)\n"
+      "  --repeat N         time each case N times from the same state, report the best (default 1)\n"
+      "  --one-thread-off   skip the 1-thread timing\n"
+      "  --settle-energy E  stop settling at KE/(m g d) < E (default 1e-5)\n"
+      "  --set KEY=VALUE    config override on the quick preset (e.g. run.skin=0.2)\n"
+      "  --full-cell        also time the full cell built from 12 rotated copies of the wedge\n"
+      "  --full-steps N     steps timed for --full-cell (default 2000)\n"
+      "  --write-lammps F   write that full-cell packing as a LAMMPS data file F and\n"
+      "                     the matching parameters as F.params (see bench/lammps/README.md)\n"
+      "  --json             one JSON object on stdout instead of the table\n"
+      "  --micro            run the Google Benchmark micro-benchmarks of the contact law\n";
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  o.bench_args.push_back(argv[0]);
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) { std::cerr << "bench_shear_cell: " << a << " needs a value\n"; std::exit(2); }
+      return argv[++k];
+    };
+    if (a == "--threads") o.threads = std::stoi(next());
+    else if (a == "--steps") o.steps = std::stol(next());
+    else if (a == "--full-steps") o.full_steps = std::stol(next());
+    else if (a == "--repeat") o.repeat = std::max(1, std::stoi(next()));
+    else if (a == "--settle-energy") o.settle_energy = std::stod(next());
+    else if (a == "--set") o.overrides.push_back(next());
+    else if (a == "--json") o.json = true;
+    else if (a == "--full-cell") o.full_cell = true;
+    else if (a == "--one-thread-off") o.only_all = true;
+    else if (a == "--write-lammps") o.lammps_file = next();
+    else if (a == "--micro") o.micro = true;
+    else if (a == "--help" || a == "-h") { usage(); std::exit(0); }
+    else if (o.micro) o.bench_args.push_back(argv[k]);
+    else { std::cerr << "bench_shear_cell: unknown option '" << a << "' (see --help)\n"; std::exit(2); }
+  }
+  return o;
+}
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// ---------------------------------------------------------------------------
+// Micro-benchmarks of the contact law (only with --micro).
+
+PairParams bb_params() {
+  const Material B{5e6, 0.4, 0.2};
+  return make_pair_params(B, B, 4.1e-6);
+}
+
+void BM_SphereContactTouching(benchmark::State& st) {
+  const PairParams pp = bb_params();
+  SphereState a{{0, 0, 0}, {1e-3, 2e-3, -1e-3}, {3, -1, 2}, 1.5e-3};
+  SphereState b{{2.99e-3, 1e-5, -2e-5}, {-1e-3, 0, 1e-3}, {-2, 1, 0}, 1.5e-3};
+  Vec3 h{1e-4, -2e-4, 3e-5};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a.x);
+    const PairContactResult r = sphere_contact(a, b, pp, h, 1.8e-5);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_SphereContactTouching);
+
+void BM_SphereContactApart(benchmark::State& st) {
+  const PairParams pp = bb_params();
+  SphereState a{{0, 0, 0}, {}, {}, 1.5e-3};
+  SphereState b{{3.2e-3, 0, 0}, {}, {}, 1.5e-3};
+  const Vec3 h{};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a.x);
+    const PairContactResult r = sphere_contact(a, b, pp, h, 1.8e-5);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_SphereContactApart);
+
+void BM_WallContact(benchmark::State& st) {
+  const PairParams pp = bb_params();
+  SphereState a{{0.07, 0.01, 0.01}, {1e-3, 2e-3, -1e-3}, {3, -1, 2}, 1.5e-3};
+  Vec3 h{0, 1e-4, 2e-5};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a.x);
+    const WallContactResult r = wall_contact(a, {-1, 0, 0}, 1e-5, {}, pp, h, 1.8e-5);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_WallContact);
+
+// ---------------------------------------------------------------------------
+// The whole-run workload.
+
+struct Timing {
+  int threads = 0;
+  long steps = 0;
+  double best_seconds = 0, median_seconds = 0;
+  double particle_steps_per_second = 0;
+  double steps_per_rebuild = 0;
+  std::string digest;
+};
+
+struct Prepared {
+  cli::Model model;
+  DataBundle state;           // engine state at the start of shearing
+  long particles = 0, glued_rotating = 0, glued_still = 0;
+  long settle_steps = 0;
+  double settle_time = 0, settle_measure = 0, settle_seconds = 0, filling_height = 0;
+};
+
+Engine make_engine(const cli::Model& m) {
+  return Engine(Particles{}, m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
+}
+
+Prepared prepare(const Options& o) {
+  const SimConfig cfg = io::load_default_config(o.overrides);
+  Prepared p{cli::build_model(cfg), {}, 0, 0, 0, 0, 0, 0, 0, 0};
+  const cli::Model& m = p.model;
+  Rng rng(cfg.sample.seed);
+  InsertionResult ins = insert_random(m.cell, m.species, m.counts, cfg.prepare.insert_packing, rng);
+  Engine e(std::move(ins.particles), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
+  e.set_damping(settling_damping_rate(cfg.cell.gravity, 0.1));  // as the driver: terminal speed 0.1 m/s
+  const long n_check = std::max(1L, std::lround(0.01 / m.dt));
+  const double t0 = now();
+  for (;;) {
+    e.run(n_check);
+    p.settle_measure = settling_measure(e, cfg.cell.gravity);
+    if (e.time() >= cfg.prepare.settle_min_time && p.settle_measure < o.settle_energy) break;
+    if (e.time() >= cfg.prepare.settle_max_time) {
+      std::cerr << "bench_shear_cell: settling did not converge\n";
+      std::exit(1);
+    }
+  }
+  p.settle_seconds = now() - t0;
+  p.settle_steps = e.steps();
+  p.settle_time = e.time();
+  p.filling_height = measure_filling_height(e.particles(), m.cell, m.d_mean);
+  if (cfg.cell.floor == FloorType::Rough) {
+    const GlueResult g = glue_floor_layer(e, m.cell, cfg.prepare.glue_gap);
+    p.glued_rotating = g.rotating;
+    p.glued_still = g.still;
+  }
+  e.set_damping(0.0);
+  m.cell.set_disk_omega(e, m.omega);
+  e.invalidate();
+  p.particles = static_cast<long>(e.particles().size());
+  p.state = e.save();
+  return p;
+}
+
+struct RunInfo {
+  long pairs = 0, contacts = 0;
+  std::size_t bytes = 0;
+};
+
+Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, int threads, long steps,
+                RunInfo* info, Engine (*make)(const cli::Model&)) {
+  omp_set_num_threads(threads);
+  Timing t;
+  t.threads = threads;
+  t.steps = steps;
+  std::vector<double> secs;
+  for (int r = 0; r < o.repeat; ++r) {
+    Engine e = make(m);
+    e.restore(state);
+    const long s0 = e.steps(), r0 = e.rebuilds();
+    const double t0 = now();
+    e.run(steps);
+    secs.push_back(now() - t0);
+    const std::string d = e.digest();
+    if (!t.digest.empty() && d != t.digest) {
+      std::cerr << "bench_shear_cell: repeated run gave a different digest\n";
+      std::exit(1);
+    }
+    t.digest = d;
+    t.steps_per_rebuild = static_cast<double>(e.steps() - s0) / std::max(1L, e.rebuilds() - r0);
+    if (info) {
+      info->pairs = static_cast<long>(e.pairs().size());
+      info->contacts = e.stats().contacts;
+      info->bytes = e.memory_bytes();
+    }
+  }
+  std::sort(secs.begin(), secs.end());
+  t.best_seconds = secs.front();
+  t.median_seconds = secs[secs.size() / 2];
+  const long n = static_cast<long>(state.ints("engine/id").size());
+  t.particle_steps_per_second = static_cast<double>(n) * steps / t.best_seconds;
+  return t;
+}
+
+// ---------------------------------------------------------------------------
+// Full cell: 12 rotated copies of the settled wedge (particles only; contact
+// histories start from zero, as they do in LAMMPS reading the data file).
+
+const cli::Model* g_full_model = nullptr;
+
+Engine make_full_engine(const cli::Model& m) {
+  Wedge full;  // 2 pi: no periodicity
+  WallSet w = m.cell.walls();  // floor, outer cylinder, inner cylinder at r_in (now a real wall)
+  return Engine(Particles{}, w, full, m.table, m.engine_config());
+}
+
+DataBundle replicate_full(const cli::Model& m, const DataBundle& wedge_state, int& copies) {
+  Engine we = make_engine(m);
+  we.restore(wedge_state);
+  const Particles& p = we.particles();
+  copies = static_cast<int>(std::lround(2 * kPi / m.cell.wedge.angle));
+  Particles q;
+  const std::int64_t n = static_cast<std::int64_t>(p.size());
+  for (int k = 0; k < copies; ++k) {
+    const RotZ r = m.cell.wedge.rotation(k);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      q.add(k * n + p.id[i], p.species[i], p.radius[i], 1.0, r(p.x[i]));
+      const std::size_t j = q.size() - 1;
+      q.mass[j] = p.mass[i];
+      q.inv_mass[j] = p.inv_mass[i];
+      q.inv_inertia[j] = p.inv_inertia[i];
+      q.motion[j] = p.motion[i];
+      q.v[j] = r(p.v[i]);
+      q.w[j] = r(p.w[i]);
+    }
+  }
+  Engine fe(std::move(q), m.cell.walls(), Wedge{}, m.table, m.engine_config());
+  m.cell.set_disk_omega(fe, m.omega);
+  fe.invalidate();
+  return fe.save();
+}
+
+void write_lammps(const std::string& file, const cli::Model& m, const DataBundle& full) {
+  const auto& id = full.ints("engine/id");
+  const auto& sp = full.ints("engine/species");
+  const auto& mo = full.bytes("engine/motion");
+  const auto& R = full.doubles("engine/radius");
+  const auto& mass = full.doubles("engine/mass");
+  const auto& x = full.doubles("engine/x");
+  const auto& v = full.doubles("engine/v");
+  const auto& w = full.doubles("engine/w");
+  const std::size_t n = id.size();
+  // Types: 1 A free, 2 A glued rotating, 3 A glued still, 4 B free, 5 B rotating, 6 B still.
+  auto type_of = [&](std::size_t i) { return 1 + 3 * static_cast<int>(sp[i]) + static_cast<int>(mo[i]); };
+  double zmax = 0;
+  for (std::size_t i = 0; i < n; ++i) zmax = std::max(zmax, x[3 * i + 2] + R[i]);
+  const double ro = m.cell.params.outer_radius;
+  std::ofstream f(file);
+  f << std::setprecision(17);
+  f << "LAMMPS data file from bench_shear_cell: quick-preset wedge settled by shearzone, replicated to the full cell\n\n"
+    << n << " atoms\n6 atom types\n\n"
+    << -1.02 * ro << " " << 1.02 * ro << " xlo xhi\n"
+    << -1.02 * ro << " " << 1.02 * ro << " ylo yhi\n"
+    << -0.002 << " " << std::max(0.1, 3 * zmax) << " zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = 2 * R[i];
+    const double rho = mass[i] / (kPi / 6 * d * d * d);
+    f << id[i] + 1 << " " << type_of(i) << " " << d << " " << rho << " " << x[3 * i] << " " << x[3 * i + 1] << " "
+      << x[3 * i + 2] << " 0 0 0\n";
+  }
+  f << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < n; ++i)
+    f << id[i] + 1 << " " << v[3 * i] << " " << v[3 * i + 1] << " " << v[3 * i + 2] << " " << w[3 * i] << " "
+      << w[3 * i + 1] << " " << w[3 * i + 2] << "\n";
+  // Parameters for bench/lammps/shear_cell.in, as LAMMPS variables.
+  std::ofstream g(file + ".params");
+  g << std::setprecision(17);
+  g << "# written by bench_shear_cell --write-lammps; included by bench/lammps/shear_cell.in\n";
+  const PairParams& AA = m.table.pair(0, 0);
+  const PairParams& BB = m.table.pair(1, 1);
+  const PairParams& AB = m.table.pair(0, 1);
+  const PairParams& wA = m.table.wall(0);
+  const PairParams& wB = m.table.wall(1);
+  auto mean_mass = [&](int s) {
+    const double d = m.species[s].diameter;
+    return m.species[s].density * kPi / 6 * d * d * d;
+  };
+  const double mA = mean_mass(0), mB = mean_mass(1);
+  const double nu = m.species[0].material.poisson_ratio;
+  g << "variable dt equal " << m.dt << "\n"
+    << "variable skin equal " << m.skin << "\n"
+    << "variable omega equal " << m.omega << "\n"
+    << "variable Ro equal " << ro << "\n"
+    << "variable Rs equal " << m.cell.params.split_radius << "\n"
+    << "variable Rin equal " << m.cell.inner_radius << "\n"
+    << "variable gravity equal " << m.config.cell.gravity << "\n"
+    << "variable nu equal " << nu << "\n";
+  // LAMMPS hertz/material forms E_eff = E / (2 (1 - nu^2)) and G_eff = E / (4 (2 - nu)(1 + nu))
+  // from the E, nu given for a pair of types; this E reproduces SPEC's E* (and, for equal
+  // Poisson ratios, G*) for each species pair.
+  auto lmpE = [&](const PairParams& pp) { return 2 * (1 - nu * nu) * pp.E_star; };
+  g << "variable E_AA equal " << lmpE(AA) << "\n"
+    << "variable E_BB equal " << lmpE(BB) << "\n"
+    << "variable E_AB equal " << lmpE(AB) << "\n"
+    << "variable E_wA equal " << lmpE(wA) << "\n"
+    << "variable E_wB equal " << lmpE(wB) << "\n"
+    << "variable mu_AA equal " << AA.mu << "\n"
+    << "variable mu_BB equal " << BB.mu << "\n"
+    << "variable mu_AB equal " << AB.mu << "\n"
+    << "variable mu_wA equal " << wA.mu << "\n"
+    << "variable mu_wB equal " << wB.mu << "\n";
+  // viscoelastic damping: F = eta_n0 * a * m_eff * v_n, a = sqrt(R* xi); SPEC's Brilliantov term
+  // is 2 A_n E* a v_n, so eta_n0 = 2 A_n E* / m_eff, exact for pairs of mean-size particles.
+  g << "variable eta_AA equal " << 2 * AA.A_n * AA.E_star / (mA * mA / (mA + mA)) << "\n"
+    << "variable eta_BB equal " << 2 * BB.A_n * BB.E_star / (mB * mB / (mB + mB)) << "\n"
+    << "variable eta_AB equal " << 2 * AB.A_n * AB.E_star / (mA * mB / (mA + mB)) << "\n"
+    << "variable eta_wA equal " << 2 * wA.A_n * wA.E_star / mA << "\n"
+    << "variable eta_wB equal " << 2 * wB.A_n * wB.E_star / mB << "\n";
+}
+
+void print_table(const Prepared& p, const RunInfo& info, const std::vector<Timing>& ts, const char* title) {
+  std::cout << title << "\n";
+  std::cout << "  particles            " << p.particles << " (" << p.glued_rotating << " glued rotating, "
+            << p.glued_still << " glued still)\n";
+  std::cout << "  pairs in list        " << info.pairs << " (" << info.contacts << " contacts incl. walls at the end)\n";
+  std::cout << "  bytes per particle   " << std::fixed << std::setprecision(1)
+            << static_cast<double>(info.bytes) / p.particles << "\n";
+  for (const Timing& t : ts) {
+    std::cout << "  threads " << t.threads << ": " << t.steps << " steps, " << std::setprecision(3) << t.best_seconds
+              << " s (median " << t.median_seconds << " s), " << std::setprecision(0) << t.particle_steps_per_second
+              << " particle-steps/s, " << std::setprecision(1) << t.steps_per_rebuild << " steps per rebuild, digest "
+              << t.digest << "\n";
+  }
+  std::cout.unsetf(std::ios::fixed);
+}
+
+std::string timings_json(const std::vector<Timing>& ts) {
+  std::ostringstream os;
+  os << std::setprecision(10) << "[";
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    const Timing& t = ts[k];
+    os << (k ? "," : "") << "{\"threads\":" << t.threads << ",\"steps\":" << t.steps
+       << ",\"wall_seconds\":" << t.best_seconds << ",\"median_wall_seconds\":" << t.median_seconds
+       << ",\"particle_steps_per_second\":" << t.particle_steps_per_second
+       << ",\"steps_per_rebuild\":" << t.steps_per_rebuild << ",\"digest\":\"" << t.digest << "\"}";
+  }
+  os << "]";
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o = parse(argc, argv);
+  if (o.micro) {
+    int bargc = static_cast<int>(o.bench_args.size());
+    benchmark::Initialize(&bargc, o.bench_args.data());
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+  }
+  const int all = o.threads > 0 ? o.threads : omp_get_max_threads();
+  omp_set_num_threads(all);
+  if (!o.json) std::cerr << "bench_shear_cell: inserting and settling the quick preset on " << all << " threads...\n";
+  Prepared p = prepare(o);
+  const cli::Model& m = p.model;
+  if (!o.json) {
+    std::cerr << "bench_shear_cell: settled in " << p.settle_steps << " steps (" << p.settle_time << " s simulated, "
+              << p.settle_seconds << " s wall), KE/(m g d) = " << p.settle_measure
+              << ", H = " << p.filling_height * 1e3 << " mm; timing " << o.steps << " shear steps\n";
+  }
+  std::vector<int> counts;
+  if (!o.only_all) counts.push_back(1);
+  if (all != 1 || counts.empty()) counts.push_back(all);
+  RunInfo info;
+  std::vector<Timing> ts;
+  for (int th : counts) ts.push_back(time_run(o, m, p.state, th, o.steps, &info, make_engine));
+  bool same = true;
+  for (const Timing& t : ts) same = same && t.digest == ts.front().digest;
+
+  std::vector<Timing> fts;
+  RunInfo finfo;
+  Prepared fp;
+  if (o.full_cell || !o.lammps_file.empty()) {
+    int copies = 0;
+    const DataBundle full = replicate_full(m, p.state, copies);
+    if (!o.lammps_file.empty()) write_lammps(o.lammps_file, m, full);
+    if (o.full_cell) {
+      g_full_model = &m;
+      fp.particles = static_cast<long>(full.ints("engine/id").size());
+      fp.glued_rotating = p.glued_rotating * copies;
+      fp.glued_still = p.glued_still * copies;
+      for (int th : counts) fts.push_back(time_run(o, m, full, th, o.full_steps, &finfo, make_full_engine));
+      for (const Timing& t : fts) same = same && t.digest == fts.front().digest;
+    }
+  }
+
+  if (o.json) {
+    std::cout << std::setprecision(10) << "{\"workload\":\"quick preset, 30-degree wedge, settled, sheared\""
+              << ",\"particles\":" << p.particles << ",\"glued_rotating\":" << p.glued_rotating
+              << ",\"glued_still\":" << p.glued_still << ",\"pairs\":" << info.pairs
+              << ",\"contacts\":" << info.contacts << ",\"dt\":" << m.dt << ",\"skin\":" << m.skin
+              << ",\"settle_steps\":" << p.settle_steps << ",\"settle_wall_seconds\":" << p.settle_seconds
+              << ",\"filling_height\":" << p.filling_height
+              << ",\"bytes_per_particle\":" << static_cast<double>(info.bytes) / p.particles
+              << ",\"timings\":" << timings_json(ts);
+    if (!fts.empty())
+      std::cout << ",\"full_cell\":{\"particles\":" << fp.particles << ",\"pairs\":" << finfo.pairs
+                << ",\"bytes_per_particle\":" << static_cast<double>(finfo.bytes) / fp.particles
+                << ",\"timings\":" << timings_json(fts) << "}";
+    std::cout << ",\"digests_agree\":" << (same ? "true" : "false") << "}\n";
+  } else {
+    std::cout << "shearzone bench: quick preset (30-degree wedge, X = 0.5), dt = " << m.dt << " s, skin = " << m.skin
+              << " m\n";
+    print_table(p, info, ts, "wedge:");
+    if (!fts.empty()) print_table(fp, finfo, fts, "full cell (12 rotated copies of the wedge, as bench/lammps runs):");
+    std::cout << "  digests for all thread counts " << (same ? "agree" : "DIFFER") << "\n";
+    if (!o.lammps_file.empty()) std::cout << "  LAMMPS data written to " << o.lammps_file << " (+ .params)\n";
+  }
+  return same ? 0 : 1;
+}
