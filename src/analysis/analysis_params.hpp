@@ -7,7 +7,7 @@ enum class KernelType { Gauss, Lucy, Heaviside };
 
 struct AnalysisParams {
   KernelType kernel = KernelType::Gauss;
-  double width = 0.0025;          // kernel width w [m] (Gauss: standard deviation; Lucy: support radius; Heaviside: bin size)
+  double width = 0.00125;         // kernel width w [m] (Gauss: standard deviation, cutoff 3w; Lucy: support 3w; Heaviside: unused, bins = grid)
   double grid = 0.001;            // (r, z) grid spacing [m]
   double lambda_window_begin = 80; // time-average window in shear displacement [rad]
   double lambda_window_end = 100;

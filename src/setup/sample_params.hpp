@@ -17,7 +17,7 @@ struct SampleParams {
 
 struct PrepareParams {
   double insert_packing = 0.30;     // volume fraction of the random insertion column
-  double settle_energy = 1e-7;      // stop settling when KE per particle / (m g d) < this
+  double settle_energy = 1e-6;      // stop settling when KE per particle / (m g d) < this (v_rms ~ 1 % of omega_o R_s)
   double settle_max_time = 10.0;    // [s] hard limit for settling (error if reached)
   double settle_min_time = 0.2;     // [s] never stop before this
   double glue_gap = 0.05;           // glue particles with z - R < glue_gap * d (floor layer)

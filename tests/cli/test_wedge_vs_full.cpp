@@ -83,8 +83,8 @@ TEST(WedgeVsFullSlow, SameShearProfileAndFillingHeight) {
     // Co-rotating core, shear zone and still outside must agree. Measured
     // differences up to 0.11 between the two random packings after this
     // short window (5 samples over lambda 0.2-0.4, a developing band); 0.15
-    // allows that scatter, while a broken periodic boundary (e.g. missing
-    // image contacts) stops the wedge's core turning at all (differences ~0.5).
+    // allows that scatter; the profile spans 0 to ~0.95, so a periodic
+    // boundary that lost or doubled contacts would show far larger gaps.
     EXPECT_NEAR(w, pf.at(bin), 0.15) << "r bin " << bin * 4 << "-" << bin * 4 + 4 << " mm";
     std::printf("r %2d-%2d mm: wedge %.3f full %.3f\n", bin * 4, bin * 4 + 4, w, pf.at(bin));
   }
