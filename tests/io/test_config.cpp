@@ -108,8 +108,8 @@ TEST(Config, PaperPresetLoads) {
 TEST(Config, QuickPresetLoadsAndIsEmbedded) {
   const SimConfig file = load_config_file(kSrc + "/configs/quick.toml");
   EXPECT_EQ(file.cell.wedge_angle_deg, 30);
-  EXPECT_EQ(file.run.lambda_end, 3.0);
-  EXPECT_EQ(file.analysis.samples, 60);
+  EXPECT_EQ(file.run.lambda_end, 2.0);  // configs/quick.toml
+  EXPECT_EQ(file.analysis.samples, 50);
   const SimConfig embedded = load_default_config();
   EXPECT_EQ(embedded.source, "<quick preset>");
   EXPECT_TRUE(config_differences(file, embedded).empty());
