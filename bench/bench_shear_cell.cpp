@@ -15,6 +15,7 @@
 // to Google Benchmark).
 #include <benchmark/benchmark.h>
 #include <omp.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -46,7 +47,7 @@ struct Options {
   int threads = 0;              // "all threads"; 0 = omp_get_max_threads()
   long steps = 20000;
   long full_steps = 2000;       // for --full-cell
-  int repeat = 1;
+  int repeat = 3;
   bool json = false;
   bool full_cell = false;
   bool micro = false;
@@ -62,7 +63,7 @@ void usage() {
       "bench_shear_cell [options]\n"
       "  --threads N        thread count of the 'all threads' timing (default: OpenMP default)\n"
       "  --steps N          shear steps timed (default 20000)\n"
-      "  --repeat N         time each case N times from the same state, report the best (default 1)\n"
+      "  --repeat N         time each case N times from the same state, report the best (default 3)\n"
       "  --one-thread-off   skip the 1-thread timing\n"
       "  --settle-energy E  stop settling at KE/(m g d) < E (default 1e-5)\n"
       "  --set KEY=VALUE    config override on the quick preset (e.g. run.skin=0.2)\n"
@@ -102,6 +103,19 @@ Options parse(int argc, char** argv) {
 }
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU time of the whole process (all threads): on a loaded machine the 1-thread
+// figure per CPU second is far steadier than per wall second.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return l;
+}
 
 // ---------------------------------------------------------------------------
 // Micro-benchmarks of the contact law (only with --micro).
@@ -156,7 +170,9 @@ struct Timing {
   int threads = 0;
   long steps = 0;
   double best_seconds = 0, median_seconds = 0;
-  double particle_steps_per_second = 0;
+  double best_cpu_seconds = 0;                  // process CPU time of the fastest-CPU repetition
+  double particle_steps_per_second = 0;         // per wall second, best repetition
+  double particle_steps_per_cpu_second = 0;
   double steps_per_rebuild = 0;
   std::string digest;
 };
@@ -212,6 +228,7 @@ Prepared prepare(const Options& o) {
 struct RunInfo {
   long pairs = 0, contacts = 0;
   std::size_t bytes = 0;
+  double kinetic_energy = 0;  // free particles, at the end [J]
 };
 
 Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, int threads, long steps,
@@ -220,14 +237,16 @@ Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, 
   Timing t;
   t.threads = threads;
   t.steps = steps;
-  std::vector<double> secs;
+  std::vector<double> secs, cpus;
   for (int r = 0; r < o.repeat; ++r) {
     Engine e = make(m);
     e.restore(state);
     const long s0 = e.steps(), r0 = e.rebuilds();
+    const double c0 = cpu_now();
     const double t0 = now();
     e.run(steps);
     secs.push_back(now() - t0);
+    cpus.push_back(cpu_now() - c0);
     const std::string d = e.digest();
     if (!t.digest.empty() && d != t.digest) {
       std::cerr << "bench_shear_cell: repeated run gave a different digest\n";
@@ -239,13 +258,17 @@ Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, 
       info->pairs = static_cast<long>(e.pairs().size());
       info->contacts = e.stats().contacts;
       info->bytes = e.memory_bytes();
+      info->kinetic_energy = e.stats().kinetic_energy;
     }
   }
   std::sort(secs.begin(), secs.end());
+  std::sort(cpus.begin(), cpus.end());
   t.best_seconds = secs.front();
   t.median_seconds = secs[secs.size() / 2];
+  t.best_cpu_seconds = cpus.front();
   const long n = static_cast<long>(state.ints("engine/id").size());
   t.particle_steps_per_second = static_cast<double>(n) * steps / t.best_seconds;
+  t.particle_steps_per_cpu_second = static_cast<double>(n) * steps / t.best_cpu_seconds;
   return t;
 }
 
@@ -372,11 +395,15 @@ void print_table(const Prepared& p, const RunInfo& info, const std::vector<Timin
   std::cout << "  pairs in list        " << info.pairs << " (" << info.contacts << " contacts incl. walls at the end)\n";
   std::cout << "  bytes per particle   " << std::fixed << std::setprecision(1)
             << static_cast<double>(info.bytes) / p.particles << "\n";
+  std::cout << "  kinetic energy       " << std::scientific << std::setprecision(4) << info.kinetic_energy
+            << " J at the end\n" << std::fixed;
   for (const Timing& t : ts) {
     std::cout << "  threads " << t.threads << ": " << t.steps << " steps, " << std::setprecision(3) << t.best_seconds
-              << " s (median " << t.median_seconds << " s), " << std::setprecision(0) << t.particle_steps_per_second
-              << " particle-steps/s, " << std::setprecision(1) << t.steps_per_rebuild << " steps per rebuild, digest "
-              << t.digest << "\n";
+              << " s wall (median " << t.median_seconds << " s), " << std::setprecision(0)
+              << t.particle_steps_per_second << " particle-steps/s; " << std::setprecision(3) << t.best_cpu_seconds
+              << " s CPU, " << std::setprecision(0) << t.particle_steps_per_cpu_second
+              << " particle-steps per CPU-s; " << std::setprecision(1) << t.steps_per_rebuild
+              << " steps per rebuild; digest " << t.digest << "\n";
   }
   std::cout.unsetf(std::ios::fixed);
 }
@@ -388,7 +415,9 @@ std::string timings_json(const std::vector<Timing>& ts) {
     const Timing& t = ts[k];
     os << (k ? "," : "") << "{\"threads\":" << t.threads << ",\"steps\":" << t.steps
        << ",\"wall_seconds\":" << t.best_seconds << ",\"median_wall_seconds\":" << t.median_seconds
+       << ",\"cpu_seconds\":" << t.best_cpu_seconds
        << ",\"particle_steps_per_second\":" << t.particle_steps_per_second
+       << ",\"particle_steps_per_cpu_second\":" << t.particle_steps_per_cpu_second
        << ",\"steps_per_rebuild\":" << t.steps_per_rebuild << ",\"digest\":\"" << t.digest << "\"}";
   }
   os << "]";
@@ -408,6 +437,7 @@ int main(int argc, char** argv) {
   }
   const int all = o.threads > 0 ? o.threads : omp_get_max_threads();
   omp_set_num_threads(all);
+  const double load0 = load_average();
   if (!o.json) std::cerr << "bench_shear_cell: inserting and settling the quick preset on " << all << " threads...\n";
   Prepared p = prepare(o);
   const cli::Model& m = p.model;
@@ -442,19 +472,23 @@ int main(int argc, char** argv) {
     }
   }
 
+  const double load1 = load_average();
+  const int cores = omp_get_num_procs();
+  const bool loaded = std::max(load0, load1) > 0.5 * cores;
   if (o.json) {
     std::cout << std::setprecision(10) << "{\"workload\":\"quick preset, 30-degree wedge, settled, sheared\""
+              << ",\"cores\":" << cores << ",\"load_average_start\":" << load0 << ",\"load_average_end\":" << load1
               << ",\"particles\":" << p.particles << ",\"glued_rotating\":" << p.glued_rotating
               << ",\"glued_still\":" << p.glued_still << ",\"pairs\":" << info.pairs
               << ",\"contacts\":" << info.contacts << ",\"dt\":" << m.dt << ",\"skin\":" << m.skin
               << ",\"settle_steps\":" << p.settle_steps << ",\"settle_wall_seconds\":" << p.settle_seconds
               << ",\"filling_height\":" << p.filling_height
               << ",\"bytes_per_particle\":" << static_cast<double>(info.bytes) / p.particles
-              << ",\"timings\":" << timings_json(ts);
+              << ",\"kinetic_energy\":" << info.kinetic_energy << ",\"timings\":" << timings_json(ts);
     if (!fts.empty())
       std::cout << ",\"full_cell\":{\"particles\":" << fp.particles << ",\"pairs\":" << finfo.pairs
                 << ",\"bytes_per_particle\":" << static_cast<double>(finfo.bytes) / fp.particles
-                << ",\"timings\":" << timings_json(fts) << "}";
+                << ",\"kinetic_energy\":" << finfo.kinetic_energy << ",\"timings\":" << timings_json(fts) << "}";
     std::cout << ",\"digests_agree\":" << (same ? "true" : "false") << "}\n";
   } else {
     std::cout << "shearzone bench: quick preset (30-degree wedge, X = 0.5), dt = " << m.dt << " s, skin = " << m.skin
@@ -462,6 +496,11 @@ int main(int argc, char** argv) {
     print_table(p, info, ts, "wedge:");
     if (!fts.empty()) print_table(fp, finfo, fts, "full cell (12 rotated copies of the wedge, as bench/lammps runs):");
     std::cout << "  digests for all thread counts " << (same ? "agree" : "DIFFER") << "\n";
+    std::cout << "  load average " << std::setprecision(2) << load0 << " -> " << load1 << " on " << cores << " cores"
+              << (loaded ? ": the machine is busy, wall-clock figures (and all multi-thread figures) are not "
+                           "representative; see docs/performance.md"
+                         : "")
+              << "\n";
     if (!o.lammps_file.empty()) std::cout << "  LAMMPS data written to " << o.lammps_file << " (+ .params)\n";
   }
   return same ? 0 : 1;

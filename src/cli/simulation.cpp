@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/calibration.hpp"
 #include "cli/model.hpp"
 #include "cli/run_outputs.hpp"
 #include "cli/snapshot_builder.hpp"
@@ -406,6 +407,19 @@ int run_simulation(const SimConfig& config, const RunRequest& req) {
   Model m = build_model(config);  // throws before anything is written
   io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
   dir.log("shearzone run; config from " + config.source);
+  {
+    // The cost up front, from a short timing run on this machine (shearzone info has the details).
+    if (req.threads > 0) omp_set_num_threads(req.threads);
+    const Calibration cal = calibrate(m, 1500, 100);
+    const double shear_ps = static_cast<double>(m.counts.total()) * m.shear_steps();
+    std::ostringstream os;
+    os << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt << " s, " << m.shear_steps()
+       << " shear steps; estimated shear wall time ~"
+       << io::format_duration(cal.particle_steps_per_second > 0 ? shear_ps / cal.particle_steps_per_second : 0)
+       << " on " << omp_get_max_threads() << " threads (plus settling)";
+    dir.log(os.str());
+    if (!req.quiet) std::cerr << "shearzone: " << os.str() << "\n";
+  }
   write_resolved_config(dir, config);
   Driver d(std::move(m), std::move(dir), req);
   d.start_fresh();

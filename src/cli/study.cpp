@@ -466,7 +466,15 @@ CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale) {
 double case_cost(const StudySpec& s, const StudyCase& c) {
   try {
     const Model m = build_model(case_config(s, c));
-    const double settle_steps = m.config.prepare.settle_min_time / m.dt;
+    // Settling as `shearzone info` estimates it: the free fall of the
+    // insertion column at the damped terminal speed (0.1 m/s), at least
+    // prepare.settle_min_time.
+    double vol = 0;
+    vol += static_cast<double>(m.counts.A) * M_PI / 6 * std::pow(m.species[0].diameter, 3);
+    vol += static_cast<double>(m.counts.B) * M_PI / 6 * std::pow(m.species[1].diameter, 3);
+    const double column = vol / (m.config.prepare.insert_packing * m.cell.floor_area());
+    const double settle_time = std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
+    const double settle_steps = settle_time / m.dt;
     return static_cast<double>(m.counts.total()) * (static_cast<double>(m.shear_steps()) + settle_steps);
   } catch (const std::exception&) {
     return 1.0;
@@ -518,7 +526,7 @@ int list_cases(const study::StudySpec& s, const std::vector<study::StudyCase>& c
     std::printf("%5d  %-32s  %-14s  %6s  %12.3g  %s\n", c.index, c.name.c_str(), c.material_case.c_str(),
                 io::text::format_double(c.X).c_str(), cost, study::state_name(st));
   }
-  std::printf("%d/%zu finished; cost: particle-steps (settling estimated as prepare.settle_min_time), %.3g in all;\n"
+  std::printf("%d/%zu finished; cost: %.3g particle-steps in all (settling estimated as by `shearzone info`);\n"
               "divide by the particle-steps/s of `shearzone info` for a wall-time estimate\n",
               finished, cases.size(), total);
   return 0;

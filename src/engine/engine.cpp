@@ -317,71 +317,70 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   const std::uint8_t* motion = p_.motion.data();
   Vec3* pf = p_.f.data();
   Vec3* pt = p_.t.data();
-  {
-    // On one thread the pair loop adds each pair's force and torques straight
-    // into the particles' accumulators (p_.f, p_.t, from +0). Pairs are visited
-    // in the order of q, which is the order of every particle's gather entries,
-    // so the sums are bit-identical to the gather used on several threads.
-    // (Pairs that are apart contribute exact zeros, skipping them changes no
-    // bit: an accumulator that starts at +0 never becomes -0.)
-    const bool scatter = omp_get_num_threads() == 1;
-    if (scatter)
-      for (long i = 0; i < n; ++i) { pf[i] = Vec3{}; pt[i] = Vec3{}; }
-    // Pair forces. Apart: xi and zeros (skipped when already zero, see
-    // PairList). Touching: the contact law; the torques -R (n x f_t) are
-    // formed in the gather, exactly as sphere_contact forms them.
+  // On one thread the pair loop adds each pair's force and torques straight
+  // into the particles' accumulators (p_.f, p_.t, from +0). Pairs are visited
+  // in the order of q, which is the order of every particle's gather entries,
+  // so the sums are bit-identical to the gather used on several threads.
+  // (Pairs that are apart contribute exact zeros, skipping them changes no
+  // bit: an accumulator that starts at +0 never becomes -0.)
+  const bool scatter = omp_get_num_threads() == 1;
+  if (scatter)
+    for (long i = 0; i < n; ++i) { pf[i] = Vec3{}; pt[i] = Vec3{}; }
+  // Pair forces. Apart: xi and zeros (skipped when already zero, see
+  // PairList). Touching: the contact law; the torques -R (n x f_t) are
+  // formed in the gather, exactly as sphere_contact forms them.
 #pragma omp for schedule(static)
-    for (long q = 0; q < np; ++q) {
-      const int a = pa[q], b = pb[q];
-      SphereState sa{x[a], v[a], w[a], radius[a]};
-      SphereState sb{x[b], v[b], w[b], radius[b]};
-      const int k = pimg[q];
-      if (k != 0) {
-        const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
-        sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
+  for (long q = 0; q < np; ++q) {
+    const int a = pa[q], b = pb[q];
+    SphereState sa{x[a], v[a], w[a], radius[a]};
+    SphereState sb{x[b], v[b], w[b], radius[b]};
+    const int k = pimg[q];
+    if (k != 0) {
+      const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
+      sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
+    }
+    // The steps of sphere_contact (contact_law.hpp), called one by one so
+    // that nothing is computed or zeroed for pairs that are apart.
+    const ContactKinematics kin = sphere_kinematics(sa, sb);
+    if (kin.xi <= 0) {
+      if (pover[q] >= 0) {
+        pforce[q] = {};
+        pnxf[q] = {};
+        phist[q] = {};
       }
-      // The steps of sphere_contact (contact_law.hpp), called one by one so
-      // that nothing is computed or zeroed for pairs that are apart.
-      const ContactKinematics kin = sphere_kinematics(sa, sb);
-      if (kin.xi <= 0) {
-        if (pover[q] >= 0) {
-          pforce[q] = {};
-          pnxf[q] = {};
-          phist[q] = {};
-        }
-        pover[q] = kin.xi;
-        continue;
-      }
-      const PairParams& pp = table_.pair(species[a], species[b]);
-      const ContactForce c = contact_force(kin, pp, phist[q], pair_dt);
-      const Vec3 nxf = cross(kin.n, c.f_t);
       pover[q] = kin.xi;
-      pforce[q] = c.force;
-      pnxf[q] = nxf;
-      phist[q] = c.history;
-      if (scatter) {
-        pf[a] += c.force;
-        pt[a] += (-sa.R) * nxf;
-        if (k == 0) {
-          pf[b] -= c.force;
-          pt[b] += (-sb.R) * nxf;
-        } else {
-          const RotZ& back = k > 0 ? rot_minus_ : rot_plus_;
-          pf[b] -= back(c.force);
-          pt[b] += back((-sb.R) * nxf);
-        }
+      continue;
+    }
+    const PairParams& pp = table_.pair(species[a], species[b]);
+    const ContactForce c = contact_force(kin, pp, phist[q], pair_dt);
+    const Vec3 nxf = cross(kin.n, c.f_t);
+    pover[q] = kin.xi;
+    pforce[q] = c.force;
+    pnxf[q] = nxf;
+    phist[q] = c.history;
+    if (scatter) {
+      pf[a] += c.force;
+      pt[a] += (-sa.R) * nxf;
+      if (k == 0) {
+        pf[b] -= c.force;
+        pt[b] += (-sb.R) * nxf;
+      } else {
+        const RotZ& back = k > 0 ? rot_minus_ : rot_plus_;
+        pf[b] -= back(c.force);
+        pt[b] += back((-sb.R) * nxf);
       }
     }
-    // Per particle: gather (fixed order), walls, gravity, damping, half kick.
+  }
+  // Per particle: gather (fixed order), walls, gravity, damping, half kick.
 #pragma omp for schedule(static)
-    for (long i = 0; i < n; ++i) {
-      const double R = radius[i];
-      Vec3 f{}, t{};
-      if (scatter) {
-        f = pf[i];
-        t = pt[i];
-      } else {
-        for (int e = offset[i]; e < offset[i + 1]; ++e) {
+  for (long i = 0; i < n; ++i) {
+    const double R = radius[i];
+    Vec3 f{}, t{};
+    if (scatter) {
+      f = pf[i];
+      t = pt[i];
+    } else {
+      for (int e = offset[i]; e < offset[i + 1]; ++e) {
         const int code = entry[e];
         const int q = code >> 2;
         const Vec3 F = pforce[q];
@@ -395,56 +394,56 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
           f -= back(F);
           t += back(T);
         }
-        }
       }
-      const std::uint8_t m = motion[i];
-      double disk_tz = 0;
-      if (m == kFree) {
-        const SphereState s{x[i], v[i], w[i], R};
-        const PairParams& wp = table_.wall(species[i]);
-        const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
-        const std::uint8_t was = wall_touch_[i];
-        std::uint8_t now = 0;
-        for (int wi = 0; wi < nw; ++wi) {
-          WallTouch wt;
-          if (wi < nf) {
-            wt = walls_.floors[wi].touch(s.x, R);
-          } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
-            wt = walls_.cylinders[wi - nf].touch(s.x, R);
-          }
-          if (wt.xi <= 0) {
-            if (was & (1u << wi)) {
-              p_.wall_history[wi][i] = {};
-              wall_force_[wi][i] = {};
-            }
-            continue;
-          }
-          now |= static_cast<std::uint8_t>(1u << wi);
-          const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], wall_dt);
-          p_.wall_history[wi][i] = r.c.history;
-          wall_force_[wi][i] = r.c.force;
-          f += r.c.force;
-          t += r.torque;
-          if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
-        }
-        wall_touch_[i] = now;
-        f += p_.mass[i] * g;
-        if (damp != 0) f -= (damp * p_.mass[i]) * v[i];
-        p_.f[i] = f;
-        p_.t[i] = t;
-        v[i] += (h * p_.inv_mass[i]) * f;
-        w[i] += (h * p_.inv_inertia[i]) * t;
-      } else {
-        // Glued particles move rigidly; what the free ones push on them is the
-        // load on the disk (rotating group) or on the still floor.
-        if (m == kGluedRot) disk_tz = cross(x[i], f).z + t.z;
-        p_.f[i] = f;
-        p_.t[i] = t;
-      }
-      disk_torque_[i] = disk_tz;
     }
+    const std::uint8_t m = motion[i];
+    double disk_tz = 0;
+    if (m == kFree) {
+      const SphereState s{x[i], v[i], w[i], R};
+      const PairParams& wp = table_.wall(species[i]);
+      const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
+      const std::uint8_t was = wall_touch_[i];
+      std::uint8_t now = 0;
+      for (int wi = 0; wi < nw; ++wi) {
+        WallTouch wt;
+        if (wi < nf) {
+          wt = walls_.floors[wi].touch(s.x, R);
+        } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
+          wt = walls_.cylinders[wi - nf].touch(s.x, R);
+        }
+        if (wt.xi <= 0) {
+          if (was & (1u << wi)) {
+            p_.wall_history[wi][i] = {};
+            wall_force_[wi][i] = {};
+          }
+          continue;
+        }
+        now |= static_cast<std::uint8_t>(1u << wi);
+        const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], wall_dt);
+        p_.wall_history[wi][i] = r.c.history;
+        wall_force_[wi][i] = r.c.force;
+        f += r.c.force;
+        t += r.torque;
+        if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
+      }
+      wall_touch_[i] = now;
+      f += p_.mass[i] * g;
+      if (damp != 0) f -= (damp * p_.mass[i]) * v[i];
+      p_.f[i] = f;
+      p_.t[i] = t;
+      v[i] += (h * p_.inv_mass[i]) * f;
+      w[i] += (h * p_.inv_inertia[i]) * t;
+    } else {
+      // Glued particles move rigidly; what the free ones push on them is the
+      // load on the disk (rotating group) or on the still floor.
+      if (m == kGluedRot) disk_tz = cross(x[i], f).z + t.z;
+      p_.f[i] = f;
+      p_.t[i] = t;
+    }
+    disk_torque_[i] = disk_tz;
   }
 }
+
 
 EngineStats Engine::stats() const {
   EngineStats s;

@@ -50,3 +50,28 @@ TEST(InfoCommand, PaperPresetHasTable1Counts) {
 
 }  // namespace
 }  // namespace shz::test
+
+namespace shz::test {
+namespace {
+
+TEST(AnalyzeSlow, ReproducesOnTheFlyFieldsAndChangesWithWidth) {
+  const std::string dir = fresh_dir("analyze");
+  ASSERT_EQ(run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1").code, 0);
+  const std::string fields = read_file(dir + "/fields.csv"), profile = read_file(dir + "/profile.csv");
+  ASSERT_FALSE(fields.empty());
+  // Same settings, same stored samples, same order: identical bytes.
+  const CmdResult same = run_cli("analyze " + dir);
+  ASSERT_EQ(same.code, 0) << same.out;
+  EXPECT_EQ(read_file(dir + "/fields.csv"), fields);
+  EXPECT_EQ(read_file(dir + "/profile.csv"), profile);
+  // Another kernel width gives other fields.
+  const CmdResult wide = run_cli("analyze " + dir + " --set analysis.width=2mm");
+  ASSERT_EQ(wide.code, 0) << wide.out;
+  EXPECT_NE(read_file(dir + "/fields.csv"), fields);
+  EXPECT_NE(read_file(dir + "/results.json").find("0.002"), std::string::npos);  // the width is recorded
+  // Only analysis keys may change.
+  EXPECT_EQ(run_cli("analyze " + dir + " --set cell.omega=1").code, 2);
+}
+
+}  // namespace
+}  // namespace shz::test
