@@ -228,8 +228,16 @@ Prepared prepare(const Options& o) {
 struct RunInfo {
   long pairs = 0, contacts = 0;
   std::size_t bytes = 0;
-  double kinetic_energy = 0;  // free particles, at the end [J]
+  double kinetic_energy = 0;  // free particles, translational + rotational, at the end [J]
+  double translational_ke = 0;  // free particles, translational only (what LAMMPS' compute ke reports)
 };
+
+double translational_ke(const Particles& p) {
+  double k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.motion[i] == static_cast<std::uint8_t>(Motion::Free)) k += 0.5 * p.mass[i] * norm2(p.v[i]);
+  return k;
+}
 
 Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, int threads, long steps,
                 RunInfo* info, Engine (*make)(const cli::Model&)) {
@@ -259,6 +267,7 @@ Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, 
       info->contacts = e.stats().contacts;
       info->bytes = e.memory_bytes();
       info->kinetic_energy = e.stats().kinetic_energy;
+      info->translational_ke = translational_ke(e.particles());
     }
   }
   std::sort(secs.begin(), secs.end());
@@ -365,15 +374,25 @@ void write_lammps(const std::string& file, const cli::Model& m, const DataBundle
     << "variable Rin equal " << m.cell.inner_radius << "\n"
     << "variable gravity equal " << m.config.cell.gravity << "\n"
     << "variable nu equal " << nu << "\n";
-  // LAMMPS hertz/material forms E_eff = E / (2 (1 - nu^2)) and G_eff = E / (4 (2 - nu)(1 + nu))
-  // from the E, nu given for a pair of types; this E reproduces SPEC's E* (and, for equal
-  // Poisson ratios, G*) for each species pair.
+  // LAMMPS (29 Sep 2021) hertz/material forms E* from the E and nu given for a
+  // pair of types as E / (2 (1 - nu^2)) (pair_style granular) but as
+  // E / (2 (1 - nu)) for fix wall/gran (checked with a sphere resting on each:
+  // see bench/lammps/README.md); these E reproduce SPEC's E* for every
+  // species pair and wall. The Mindlin stiffness is given explicitly as
+  // 8 G* (LAMMPS multiplies it by the contact radius a = sqrt(R* xi)), because
+  // the wall fix's NULL default does not give 8 G*.
   auto lmpE = [&](const PairParams& pp) { return 2 * (1 - nu * nu) * pp.E_star; };
+  auto lmpEw = [&](const PairParams& pp) { return 2 * (1 - nu) * pp.E_star; };
   g << "variable E_AA equal " << lmpE(AA) << "\n"
     << "variable E_BB equal " << lmpE(BB) << "\n"
     << "variable E_AB equal " << lmpE(AB) << "\n"
-    << "variable E_wA equal " << lmpE(wA) << "\n"
-    << "variable E_wB equal " << lmpE(wB) << "\n"
+    << "variable E_wA equal " << lmpEw(wA) << "\n"
+    << "variable E_wB equal " << lmpEw(wB) << "\n"
+    << "variable kt_AA equal " << 8 * AA.G_star << "\n"
+    << "variable kt_BB equal " << 8 * BB.G_star << "\n"
+    << "variable kt_AB equal " << 8 * AB.G_star << "\n"
+    << "variable kt_wA equal " << 8 * wA.G_star << "\n"
+    << "variable kt_wB equal " << 8 * wB.G_star << "\n"
     << "variable mu_AA equal " << AA.mu << "\n"
     << "variable mu_BB equal " << BB.mu << "\n"
     << "variable mu_AB equal " << AB.mu << "\n"
@@ -396,7 +415,7 @@ void print_table(const Prepared& p, const RunInfo& info, const std::vector<Timin
   std::cout << "  bytes per particle   " << std::fixed << std::setprecision(1)
             << static_cast<double>(info.bytes) / p.particles << "\n";
   std::cout << "  kinetic energy       " << std::scientific << std::setprecision(4) << info.kinetic_energy
-            << " J at the end\n" << std::fixed;
+            << " J at the end (translational " << info.translational_ke << " J)\n" << std::fixed;
   for (const Timing& t : ts) {
     std::cout << "  threads " << t.threads << ": " << t.steps << " steps, " << std::setprecision(3) << t.best_seconds
               << " s wall (median " << t.median_seconds << " s), " << std::setprecision(0)
@@ -484,11 +503,11 @@ int main(int argc, char** argv) {
               << ",\"settle_steps\":" << p.settle_steps << ",\"settle_wall_seconds\":" << p.settle_seconds
               << ",\"filling_height\":" << p.filling_height
               << ",\"bytes_per_particle\":" << static_cast<double>(info.bytes) / p.particles
-              << ",\"kinetic_energy\":" << info.kinetic_energy << ",\"timings\":" << timings_json(ts);
+              << ",\"kinetic_energy\":" << info.kinetic_energy << ",\"translational_ke\":" << info.translational_ke << ",\"timings\":" << timings_json(ts);
     if (!fts.empty())
       std::cout << ",\"full_cell\":{\"particles\":" << fp.particles << ",\"pairs\":" << finfo.pairs
                 << ",\"bytes_per_particle\":" << static_cast<double>(finfo.bytes) / fp.particles
-                << ",\"kinetic_energy\":" << finfo.kinetic_energy << ",\"timings\":" << timings_json(fts) << "}";
+                << ",\"kinetic_energy\":" << finfo.kinetic_energy << ",\"translational_ke\":" << finfo.translational_ke << ",\"timings\":" << timings_json(fts) << "}";
     std::cout << ",\"digests_agree\":" << (same ? "true" : "false") << "}\n";
   } else {
     std::cout << "shearzone bench: quick preset (30-degree wedge, X = 0.5), dt = " << m.dt << " s, skin = " << m.skin

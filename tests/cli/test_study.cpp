@@ -389,6 +389,10 @@ void expect_rows_match_results(const std::string& study_dir, std::size_t n) {
     const json res = io::read_json(study_dir + "/cases/" + name + "/results.json");
     EXPECT_EQ(rows[i][col(h, "status")], "finished");
     EXPECT_EQ(rows[i][col(h, "final_state_digest")], res["final_state_digest"].get<std::string>());
+    // The study's axes reached the run.
+    EXPECT_EQ(rows[i][col(h, "case")], res["sample"]["case"].get<std::string>());
+    EXPECT_EQ(std::stol(rows[i][col(h, "seed")]), res["sample"]["seed"].get<long>());
+    EXPECT_EQ(std::stod(rows[i][col(h, "X")]), res["sample"]["X"].get<double>());
     auto num = [&](const std::string& column, const json& v) {
       const std::string cell = rows[i][col(h, column)];
       if (v.is_null()) {
