@@ -16,6 +16,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -446,6 +447,14 @@ std::string timings_json(const std::vector<Timing>& ts) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Same OpenMP setting as the shearzone binary (src/main.cpp): passive waiting
+  // unless the user chose a policy; libgomp reads it before main, hence the
+  // one re-execution.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && std::getenv("SHEARZONE_NO_REEXEC") == nullptr) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    setenv("SHEARZONE_NO_REEXEC", "1", 1);
+    execv("/proc/self/exe", argv);  // on failure just continue with the default policy
+  }
   Options o = parse(argc, argv);
   if (o.micro) {
     int bargc = static_cast<int>(o.bench_args.size());
@@ -494,9 +503,12 @@ int main(int argc, char** argv) {
   const double load1 = load_average();
   const int cores = omp_get_num_procs();
   const bool loaded = std::max(load0, load1) > 0.5 * cores;
+  const char* wp = std::getenv("OMP_WAIT_POLICY");
+  const std::string wait_policy = wp ? wp : "default";
   if (o.json) {
     std::cout << std::setprecision(10) << "{\"workload\":\"quick preset, 30-degree wedge, settled, sheared\""
-              << ",\"cores\":" << cores << ",\"load_average_start\":" << load0 << ",\"load_average_end\":" << load1
+              << ",\"cores\":" << cores << ",\"omp_wait_policy\":\"" << wait_policy << "\""
+              << ",\"load_average_start\":" << load0 << ",\"load_average_end\":" << load1
               << ",\"particles\":" << p.particles << ",\"glued_rotating\":" << p.glued_rotating
               << ",\"glued_still\":" << p.glued_still << ",\"pairs\":" << info.pairs
               << ",\"contacts\":" << info.contacts << ",\"dt\":" << m.dt << ",\"skin\":" << m.skin
@@ -515,7 +527,8 @@ int main(int argc, char** argv) {
     print_table(p, info, ts, "wedge:");
     if (!fts.empty()) print_table(fp, finfo, fts, "full cell (12 rotated copies of the wedge, as bench/lammps runs):");
     std::cout << "  digests for all thread counts " << (same ? "agree" : "DIFFER") << "\n";
-    std::cout << "  load average " << std::setprecision(2) << load0 << " -> " << load1 << " on " << cores << " cores"
+    std::cout << "  OMP_WAIT_POLICY=" << wait_policy << "; load average " << std::setprecision(2) << load0 << " -> "
+              << load1 << " on " << cores << " cores"
               << (loaded ? ": the machine is busy, wall-clock figures (and all multi-thread figures) are not "
                            "representative; see docs/performance.md"
                          : "")

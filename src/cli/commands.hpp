@@ -3,8 +3,18 @@
 // command line parsed; the action runs outside CLI11 so errors map to exit codes.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
+
+#include "io/config_loader.hpp"
 
 namespace shz::cli {
+
+// The config a command runs on: the file, or the embedded quick preset when
+// no file is named; --set overrides applied either way.
+inline SimConfig config_or_quick_preset(const std::string& path, const std::vector<std::string>& sets) {
+  return path.empty() ? io::load_default_config(sets) : io::load_config_file(path, sets);
+}
 
 struct CommandRegistry {
   std::function<int()> action;

@@ -37,7 +37,7 @@ int run_contact(const ContactOptions& o) {
     throw std::invalid_argument("--speed must be a positive number of m/s (got " + std::to_string(o.speed) + ")");
   if (o.target_e != -1 && !(o.target_e > 0 && o.target_e <= 1))
     throw std::invalid_argument("--target-e must be in (0, 1] (got " + std::to_string(o.target_e) + ")");
-  const SimConfig c = o.config.empty() ? io::load_default_config(o.sets) : io::load_config_file(o.config, o.sets);
+  const SimConfig c = config_or_quick_preset(o.config, o.sets);
   const auto comma = o.species.find(',');
   if (comma == std::string::npos) throw std::invalid_argument("--species takes two names, e.g. A,B (got '" + o.species + "')");
   const auto sp = apply_material_case(c.species, c.sample.material_case);

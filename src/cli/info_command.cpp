@@ -37,7 +37,7 @@ double estimate_settle_time(const Model& m) {
 }
 
 int run_info(const InfoOptions& o) {
-  const SimConfig c = o.config.empty() ? io::load_default_config(o.sets) : io::load_config_file(o.config, o.sets);
+  const SimConfig c = config_or_quick_preset(o.config, o.sets);
   const Model m = build_model(c);
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const int threads = omp_get_max_threads();

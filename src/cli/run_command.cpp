@@ -29,7 +29,7 @@ void add_run_commands(CLI::App& app, CommandRegistry& reg) {
   run->add_flag("--quiet,-q", o->quiet, "no live progress line");
   run->callback([o, &reg]() {
     reg.action = [o]() {
-      const SimConfig c = o->config.empty() ? io::load_default_config(o->sets) : io::load_config_file(o->config, o->sets);
+      const SimConfig c = config_or_quick_preset(o->config, o->sets);
       RunRequest r{o->out, o->threads, o->force, o->quiet};
       return run_simulation(c, r);
     };

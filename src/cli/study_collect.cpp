@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "cli/python_script.hpp"
 #include "cli/study.hpp"
 #include "cli/study_fits.hpp"
 #include "io/atomic_file.hpp"
@@ -122,16 +123,6 @@ const std::vector<Column>& numeric_columns() {
 
 json num_json(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-std::string plot_script() {
-  if (const char* env = std::getenv("SHEARZONE_SCRIPTS")) return std::string(env) + "/plot_study.py";
-  return std::string(SHZ_SOURCE_DIR) + "/scripts/plot_study.py";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
 
 std::string fmt(double x, const char* f = "%.4g") {
   if (!std::isfinite(x)) return "nan";
@@ -346,17 +337,16 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
   for (const auto& l : summary) std::fprintf(stderr, "%s\n", l.c_str());
 
   if (plot) {
-    const std::string script = plot_script();
+    const std::string script = script_path("plot_study.py");
     if (!fs::exists(script)) {
       std::fprintf(stderr, "study: warning: %s not found: no figures\n", script.c_str());
     } else if (!fs::exists("/usr/bin/python3")) {
       std::fprintf(stderr, "study: warning: /usr/bin/python3 not found: no figures\n");
     } else {
-      const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(s.out);
-      const int rc = std::system(cmd.c_str());
-      if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0))
+      const int rc = run_python_script(script, s.out);
+      if (rc != 0)
         std::fprintf(stderr, "study: warning: plot_study.py failed (exit %d): tables are written, figures may be missing\n",
-                     WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc));
+                     rc);
     }
   }
   return finished;

@@ -372,7 +372,9 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
     }
   }
   // Per particle: gather (fixed order), walls, gravity, damping, half kick.
-#pragma omp for schedule(static)
+  // No barrier of its own: forces_body is always the last thing in its
+  // parallel region, whose end is one.
+#pragma omp for schedule(static) nowait
   for (long i = 0; i < n; ++i) {
     const double R = radius[i];
     Vec3 f{}, t{};

@@ -79,7 +79,8 @@ class Engine {
   // Pair forces (tangential springs advanced by pair_dt), then per particle:
   // gather, walls (springs advanced by wall_dt), gravity, damping and the
   // half kick v += h F / m. forces_and_kick opens a parallel region;
-  // forces_body is its content, to be called by every thread of a team.
+  // forces_body is its content, to be called by every thread of a team as the
+  // last work of the region (its last loop has no barrier of its own).
   void forces_and_kick(double pair_dt, double wall_dt, double h);
   void forces_body(double pair_dt, double wall_dt, double h);
   void ensure_forces();
