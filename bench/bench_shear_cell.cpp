@@ -502,7 +502,8 @@ int main(int argc, char** argv) {
 
   const double load1 = load_average();
   const int cores = omp_get_num_procs();
-  const bool loaded = std::max(load0, load1) > 0.5 * cores;
+  // The load at the start is other jobs' (at the end it includes this run).
+  const bool loaded = load0 > 0.5 * cores;
   const char* wp = std::getenv("OMP_WAIT_POLICY");
   const std::string wait_policy = wp ? wp : "default";
   if (o.json) {
@@ -529,7 +530,7 @@ int main(int argc, char** argv) {
     std::cout << "  digests for all thread counts " << (same ? "agree" : "DIFFER") << "\n";
     std::cout << "  OMP_WAIT_POLICY=" << wait_policy << "; load average " << std::setprecision(2) << load0 << " -> "
               << load1 << " on " << cores << " cores"
-              << (loaded ? ": the machine is busy, wall-clock figures (and all multi-thread figures) are not "
+              << (loaded ? ": the machine was busy, wall-clock figures (and all multi-thread figures) are not "
                            "representative; see docs/performance.md"
                          : "")
               << "\n";
