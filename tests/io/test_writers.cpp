@@ -511,7 +511,9 @@ void expect_bit_equal(const DataBundle& a, const DataBundle& b) {
   for (const auto& [k, v] : a.f64) {
     ASSERT_TRUE(b.f64.count(k)) << k;
     ASSERT_EQ(v.size(), b.f64.at(k).size()) << k;
-    if (!v.empty()) EXPECT_EQ(std::memcmp(v.data(), b.f64.at(k).data(), v.size() * 8), 0) << k;  // memcmp(nullptr) is UB
+    if (!v.empty()) {  // memcmp(nullptr) is UB
+      EXPECT_EQ(std::memcmp(v.data(), b.f64.at(k).data(), v.size() * 8), 0) << k;
+    }
   }
   EXPECT_EQ(a.i64, b.i64);
   EXPECT_EQ(a.u8, b.u8);
