@@ -109,6 +109,9 @@ void Engine::step() {
   if (max_d2 > half_skin2 || need_rebuild_) {
     rebuild();
     forces_and_kick(dt, dt, h);
+  } else {
+    split_pairs_.update(static_cast<long>(pairs_.size()));
+    split_particles_.update(static_cast<long>(p_.size()));
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt;
@@ -286,9 +289,58 @@ void Engine::rebuild() {
   need_rebuild_ = false;
 }
 
+void Engine::LoopSplit::range(int tid, int tn, long total, long& lo, long& hi) {
+  if (static_cast<int>(cut.size()) != tn + 1 || cut.back() != total) {
+    // Every thread sees the same stale split; one recomputes it: scaled to the
+    // new length (a rebuild changes the list little), or even for a new team.
+#pragma omp barrier
+#pragma omp single
+    {
+      if (static_cast<int>(cut.size()) == tn + 1 && cut.back() > 0) {
+        const double scale = static_cast<double>(total) / static_cast<double>(cut.back());
+        for (int t = 1; t < tn; ++t) cut[t] = std::min(total, static_cast<long>(static_cast<double>(cut[t]) * scale));
+        cut[tn] = total;
+      } else {
+        cut.resize(tn + 1);
+        for (int t = 0; t <= tn; ++t) cut[t] = total * t / tn;
+        busy.assign(tn, 0.0);
+      }
+    }
+  }
+  lo = cut[tid];
+  hi = cut[tid + 1];
+}
+
+void Engine::LoopSplit::update(long total) {
+  const int tn = static_cast<int>(busy.size());
+  if (tn < 2 || static_cast<int>(cut.size()) != tn + 1 || cut.back() != total) return;
+  double sum = 0;
+  for (double b : busy) {
+    if (!(b > 0)) return;
+    sum += b;
+  }
+  // Cost is taken as uniform within each range (busy / length); the new cuts
+  // divide the total cost evenly, moved half-way to damp the timing noise.
+  std::vector<long> next(cut);
+  int t = 0;
+  double below = 0;  // cost of ranges 0..t-1
+  for (int k = 1; k < tn; ++k) {
+    const double target = sum * k / tn;
+    while (t < tn - 1 && below + busy[t] < target) below += busy[t++];
+    const long len = cut[t + 1] - cut[t];
+    const double frac = busy[t] > 0 ? (target - below) / busy[t] : 0.0;
+    const long x = cut[t] + static_cast<long>(std::clamp(frac, 0.0, 1.0) * static_cast<double>(len));
+    next[k] = (cut[k] + x) / 2;
+  }
+  for (int k = 1; k < tn; ++k) next[k] = std::clamp(next[k], next[k - 1], total);
+  cut.swap(next);
+}
+
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h) {
 #pragma omp parallel
   forces_body(pair_dt, wall_dt, h);
+  split_pairs_.update(static_cast<long>(pairs_.size()));
+  split_particles_.update(static_cast<long>(p_.size()));
 }
 
 void Engine::forces_body(double pair_dt, double wall_dt, double h) {
@@ -323,14 +375,18 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   // so the sums are bit-identical to the gather used on several threads.
   // (Pairs that are apart contribute exact zeros, skipping them changes no
   // bit: an accumulator that starts at +0 never becomes -0.)
-  const bool scatter = omp_get_num_threads() == 1;
+  const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
+  const bool scatter = tn == 1;
   if (scatter)
     for (long i = 0; i < n; ++i) { pf[i] = Vec3{}; pt[i] = Vec3{}; }
+  long q0, q1, p0, p1;
+  split_pairs_.range(tid, tn, np, q0, q1);
+  split_particles_.range(tid, tn, n, p0, p1);
+  double clock0 = tn > 1 ? omp_get_wtime() : 0.0;
   // Pair forces. Apart: xi and zeros (skipped when already zero, see
   // PairList). Touching: the contact law; the torques -R (n x f_t) are
   // formed in the gather, exactly as sphere_contact forms them.
-#pragma omp for schedule(static)
-  for (long q = 0; q < np; ++q) {
+  for (long q = q0; q < q1; ++q) {
     const int a = pa[q], b = pb[q];
     SphereState sa{x[a], v[a], w[a], radius[a]};
     SphereState sb{x[b], v[b], w[b], radius[b]};
@@ -371,11 +427,14 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
       }
     }
   }
+  if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;
+  // Every pair is done before any particle gathers.
+#pragma omp barrier
+  clock0 = tn > 1 ? omp_get_wtime() : 0.0;
   // Per particle: gather (fixed order), walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
   // parallel region, whose end is one.
-#pragma omp for schedule(static) nowait
-  for (long i = 0; i < n; ++i) {
+  for (long i = p0; i < p1; ++i) {
     const double R = radius[i];
     Vec3 f{}, t{};
     if (scatter) {
@@ -444,6 +503,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
     }
     disk_torque_[i] = disk_tz;
   }
+  if (tn > 1) split_particles_.busy[tid] = omp_get_wtime() - clock0;
 }
 
 

@@ -97,6 +97,17 @@ class Engine {
   // Bit w set: particle may touch wall w (its wall_force_ / wall_history may be
   // nonzero). Clear bits let the wall loop skip rewriting zeros every step.
   std::vector<std::uint8_t> wall_touch_;
+  // Split of a loop into contiguous per-thread ranges, moved after every step
+  // so that the threads' measured busy times equalise (the cost per pair varies
+  // through the bed). Any split gives the same results: iterations are
+  // independent and every particle gathers in a fixed order.
+  struct LoopSplit {
+    std::vector<long> cut;      // thread t: [cut[t], cut[t+1])
+    std::vector<double> busy;   // seconds thread t spent in its range, last step
+    void range(int tid, int tn, long total, long& lo, long& hi);  // all threads call it
+    void update(long total);    // after the loop, outside the parallel region
+  };
+  LoopSplit split_pairs_, split_particles_;
   RotZ rot_plus_, rot_minus_;
   double glued_omega_ = 0;
   double time_ = 0;
