@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_plot_command(app, reg);
   add_study_command(app, reg);
   add_analyze_command(app, reg);
+  add_bench_command(app, reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,5 +27,6 @@ void add_contact_command(CLI::App& app, CommandRegistry& reg);
 void add_plot_command(CLI::App& app, CommandRegistry& reg);
 void add_study_command(CLI::App& app, CommandRegistry& reg);   // study (docs/study.md)
 void add_analyze_command(CLI::App& app, CommandRegistry& reg);
+void add_bench_command(CLI::App& app, CommandRegistry& reg);     // bench (docs/performance.md)
 
 }  // namespace shz::cli

@@ -84,6 +84,8 @@ void Engine::step() {
   const RotZ spin = RotZ::angle(glued_omega_ * dt);
   const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
   double max_d2 = 0;
+  const double c0 = omp_get_wtime();
+  double c1 = c0;
   // One parallel region per step unless the list must be rebuilt: drift, then
   // (all threads see the reduced displacement after the loop's barrier)
   // either the forces right away or, outside the region, rebuild + forces.
@@ -104,12 +106,25 @@ void Engine::step() {
       const double d2 = norm2(p_.x[i] - x_ref_[i]);
       if (d2 > max_d2) max_d2 = d2;
     }
+#pragma omp master
+    c1 = omp_get_wtime();
     if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h);
   }
+  phase_.drift += c1 - c0;
+  ++phase_.steps;
   if (max_d2 > half_skin2 || need_rebuild_) {
+    const double r0 = omp_get_wtime();
     rebuild();
+    const double r1 = omp_get_wtime();
+    phase_.neighbour += r1 - r0;
     forces_and_kick(dt, dt, h);
+    const double r2 = omp_get_wtime();
+    phase_.pairs += pairs_done_clock_ - r1;
+    phase_.particles += r2 - pairs_done_clock_;
   } else {
+    const double c3 = omp_get_wtime();
+    phase_.pairs += pairs_done_clock_ - c1;
+    phase_.particles += c3 - pairs_done_clock_;
     split_pairs_.update(static_cast<long>(pairs_.size()));
     split_particles_.update(static_cast<long>(p_.size()));
   }
@@ -430,6 +445,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;
   // Every pair is done before any particle gathers.
 #pragma omp barrier
+  if (tid == 0) pairs_done_clock_ = omp_get_wtime();
   clock0 = tn > 1 ? omp_get_wtime() : 0.0;
   // Per particle: gather (fixed order), walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
@@ -506,6 +522,43 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   if (tn > 1) split_particles_.busy[tid] = omp_get_wtime() - clock0;
 }
 
+
+double Engine::wall_seconds_per_step(int reps) const {
+  // The wall part of forces_body, on copies of the histories: the same tests
+  // and contact law, none of the state written. The sum keeps the compiler
+  // from dropping the work.
+  const long n = static_cast<long>(p_.size());
+  const int nf = static_cast<int>(walls_.floors.size());
+  const int nw = walls_.count();
+  const double dt = cfg_.dt;
+  double sink = 0;
+  const double t0 = omp_get_wtime();
+  for (int r = 0; r < reps; ++r) {
+#pragma omp parallel for schedule(static) reduction(+ : sink)
+    for (long i = 0; i < n; ++i) {
+      if (p_.motion[i] != kFree) continue;
+      const double R = p_.radius[i];
+      const SphereState s{p_.x[i], p_.v[i], p_.w[i], R};
+      const PairParams& wp = table_.wall(p_.species[i]);
+      const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
+      for (int wi = 0; wi < nw; ++wi) {
+        WallTouch wt;
+        if (wi < nf) {
+          wt = walls_.floors[wi].touch(s.x, R);
+        } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
+          wt = walls_.cylinders[wi - nf].touch(s.x, R);
+        }
+        if (wt.xi <= 0) continue;
+        const WallContactResult c = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], dt);
+        sink += c.c.force.z + c.torque.z;
+      }
+    }
+  }
+  const double t = omp_get_wtime() - t0;
+  volatile double keep = sink;
+  (void)keep;
+  return reps > 0 ? t / reps : 0.0;
+}
 
 EngineStats Engine::stats() const {
   EngineStats s;

@@ -31,6 +31,19 @@ struct EngineStats {
   long free_particles = 0;
 };
 
+// Wall-clock seconds spent in the parts of step(), summed since the last
+// reset_phase_times(). Thread 0's clock: a part includes the wait at the
+// barrier that closes it. Walls are not a part of their own (they are fused
+// into the particle loop); Engine::wall_seconds_per_step measures them apart.
+struct PhaseTimes {
+  double drift = 0;       // half kick + drift + displacement check
+  double neighbour = 0;   // pair-list rebuilds (wrap, sort, binning, list)
+  double pairs = 0;       // pair contact loop (contact law, new histories)
+  double particles = 0;   // gather, walls, gravity, second half kick
+  long steps = 0;
+  double total() const { return drift + neighbour + pairs + particles; }
+};
+
 struct HealthReport {
   bool ok = true;
   std::string message;
@@ -63,6 +76,12 @@ class Engine {
   long rebuilds() const { return rebuilds_; }
 
   EngineStats stats() const;
+  const PhaseTimes& phase_times() const { return phase_; }
+  void reset_phase_times() { phase_ = {}; }
+  // Seconds per step of the wall contacts alone (plane/cylinder tests and the
+  // contact law for every free particle), replayed `reps` times on the
+  // current state without changing it, on the current thread team.
+  double wall_seconds_per_step(int reps) const;
   std::size_t memory_bytes() const;  // heap held by particle, pair and scratch arrays
   HealthReport health(double max_overlap_over_d, double escape_radius, double escape_z) const;
   std::string digest() const;  // hash of x, v, w and all contact histories, in id order
@@ -108,6 +127,8 @@ class Engine {
     void update(long total);    // after the loop, outside the parallel region
   };
   LoopSplit split_pairs_, split_particles_;
+  PhaseTimes phase_;
+  double pairs_done_clock_ = 0;  // thread 0's clock when the pair loop's barrier released
   RotZ rot_plus_, rot_minus_;
   double glued_omega_ = 0;
   double time_ = 0;

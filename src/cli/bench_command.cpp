@@ -1,0 +1,287 @@
+// `shearzone bench CONFIG --steps K`: prepares the config's bed (untimed, or
+// loaded from a --state file), then times K shear steps and reports
+// particle-steps per second, seconds per step by phase, neighbours and
+// contacts per particle, rebuilds and memory. docs/performance.md uses it.
+#include <omp.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/bed_preparation.hpp"
+#include "cli/commands.hpp"
+#include "cli/lammps_export.hpp"
+#include "cli/model.hpp"
+#include "cli/simulation.hpp"
+#include "core/hash.hpp"
+#include "engine/engine.hpp"
+#include "io/bundle_h5.hpp"
+#include "io/config_loader.hpp"
+#include "io/progress.hpp"
+
+namespace shz::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct BenchOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  long steps = 2000;
+  int threads = 0;
+  bool json = false;
+  std::string state;          // cached prepared bed (HDF5)
+  std::string lammps;         // LAMMPS data file of the bed
+  int wall_reps = 20;         // replays of the wall loop for the wall share
+};
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return l;
+}
+// Peak resident memory of the process (VmHWM) in bytes; 0 if unknown.
+double peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0;
+}
+
+// What decides the prepared bed: the resolved config without the keys that
+// only matter after preparation (the stored state is reusable across them).
+std::string bed_hash(const SimConfig& c) {
+  SimConfig k = c;
+  const SimConfig d = io::default_sim_config();
+  k.run.lambda_end = d.run.lambda_end;
+  k.run.threads = d.run.threads;
+  k.checkpoint = d.checkpoint;
+  k.output = d.output;
+  k.analysis = d.analysis;
+  k.source.clear();
+  const std::string t = io::resolved_config_toml(k);
+  Fnv1a h;
+  h.add(t.data(), t.size());
+  return h.hex();
+}
+
+PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
+  const std::string hash = bed_hash(m.config);
+  loaded = false;
+  if (!o.state.empty() && fs::exists(o.state)) {
+    const DataBundle b = io::read_bundle_h5(o.state);
+    auto it = b.attrs.find("bench/bed_hash");
+    if (it == b.attrs.end() || it->second != hash)
+      throw std::invalid_argument("--state " + o.state +
+                                  " holds a bed prepared under another configuration; delete it or name another file");
+    PreparedBed p = load_bed_info(b);
+    p.state = b.extract_prefixed("state");
+    loaded = true;
+    return p;
+  }
+  const bool tty = !o.json && isatty(fileno(stderr));
+  io::Progress progress("settle", m.config.prepare.settle_max_time, tty, {});
+  auto show = [&](double t, double measure) {
+    std::ostringstream ex;
+    ex.precision(2);
+    ex << "KE/(m g d) " << std::scientific << measure;
+    progress.update(t, ex.str());
+  };
+  PreparedBed p = prepare_bed(m, 0.0, show);
+  progress.finish();
+  if (!o.state.empty()) {
+    DataBundle b;
+    b.insert_prefixed("state", p.state);
+    store_bed_info(b, p);
+    b.attrs["bench/bed_hash"] = hash;
+    b.attrs["bench/config"] = io::resolved_config_toml(m.config);
+    io::write_bundle_h5(o.state, b);
+  }
+  return p;
+}
+
+struct PairCounts { long listed = 0, touching = 0; };
+PairCounts count_pairs(const Engine& e) {
+  PairCounts c;
+  c.listed = static_cast<long>(e.pairs().size());
+  for (double xi : e.pairs().overlap) c.touching += xi > 0 ? 1 : 0;
+  return c;
+}
+
+int run_bench(const BenchOptions& o) {
+  if (o.steps < 0) throw std::invalid_argument("--steps must be >= 0 (got " + std::to_string(o.steps) + ")");
+  if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + std::to_string(o.threads) + ")");
+  const SimConfig c = config_or_quick_preset(o.config, o.sets);
+  const Model m = build_model(c);  // bad input fails here, before anything runs or is written
+  if (!o.lammps.empty() && fs::is_directory(o.lammps))
+    throw std::invalid_argument("--write-lammps " + o.lammps + " is a directory");
+  const int threads = o.threads > 0 ? o.threads : (c.run.threads > 0 ? c.run.threads : omp_get_max_threads());
+  omp_set_num_threads(threads);
+  const double load0 = load_average();
+  if (!o.json)
+    std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
+              << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
+  bool loaded = false;
+  const PreparedBed bed = obtain_bed(m, o, loaded);
+  if (!o.lammps.empty()) {
+    int copies = 1;
+    const DataBundle full = replicate_to_full_cell(m, bed.state, copies);
+    write_lammps_data(o.lammps, m, full,
+                      "LAMMPS data file from shearzone bench: " + c.source + ", settled" +
+                          (copies > 1 ? ", replicated " + std::to_string(copies) + "x to the full cell" : ""));
+    if (!o.json) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
+  }
+
+  Engine e = empty_engine(m);
+  e.restore(bed.state);
+  const long n = static_cast<long>(e.particles().size());
+  const long r0 = e.rebuilds();
+  e.reset_phase_times();
+  // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
+  // long benchmark needs.
+  const bool tty = !o.json && isatty(fileno(stderr));
+  io::ProgressOptions po;
+  po.quantity = "step";
+  io::Progress progress("bench", static_cast<double>(o.steps), tty, {}, po);
+  const long chunk = std::max(1L, std::min(o.steps, 500L));
+  const double c0 = cpu_now(), t0 = wall_now();
+  for (long done = 0; done < o.steps;) {
+    const long k = std::min(chunk, o.steps - done);
+    e.run(k);
+    done += k;
+    progress.update(static_cast<double>(done));
+  }
+  const double seconds = wall_now() - t0, cpu = cpu_now() - c0;
+  progress.finish();
+  const PhaseTimes ph = e.phase_times();
+  const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
+  const PairCounts pc = count_pairs(e);
+  const EngineStats st = e.stats();
+  const long rebuilds = e.rebuilds() - r0;
+  const double ps = o.steps > 0 && seconds > 0 ? static_cast<double>(n) * o.steps / seconds : 0.0;
+  const double per = o.steps > 0 ? 1.0 / o.steps : 0.0;
+  // Per step: the engine's own parts; walls are replayed apart and taken out
+  // of the particle loop; "other" is the driver's share (chunking, progress).
+  const double s_neigh = ph.neighbour * per, s_pairs = ph.pairs * per;
+  const double s_walls = std::min(walls, ph.particles * per);
+  const double s_integ = (ph.drift + ph.particles) * per - s_walls;
+  const double s_step = seconds * per;
+  const double s_other = std::max(0.0, s_step - s_neigh - s_pairs - s_walls - s_integ);
+  const double engine_bytes = static_cast<double>(e.memory_bytes());
+  const double rss = peak_rss_bytes();
+  const char* wp = std::getenv("OMP_WAIT_POLICY");
+  const double load1 = load_average();
+
+  nlohmann::json j = {
+      {"config", c.source},
+      {"particles", n},
+      {"particles_A", m.counts.A},
+      {"particles_B", m.counts.B},
+      {"glued", bed.glued_rotating + bed.glued_still},
+      {"dt", m.dt},
+      {"skin", m.skin},
+      {"steps", o.steps},
+      {"threads", threads},
+      {"wall_seconds", seconds},
+      {"cpu_seconds", cpu},
+      {"particle_steps_per_second", ps},
+      {"particle_steps_per_cpu_second", cpu > 0 ? static_cast<double>(n) * o.steps / cpu : 0.0},
+      {"seconds_per_step",
+       {{"total", s_step}, {"neighbour_search", s_neigh}, {"contacts", s_pairs}, {"walls", s_walls},
+        {"integration", s_integ}, {"other", s_other}}},
+      {"neighbours_per_particle", n > 0 ? 2.0 * pc.listed / n : 0.0},
+      {"contacts_per_particle", n > 0 ? 2.0 * pc.touching / n : 0.0},
+      {"wall_contacts", st.contacts - pc.touching},
+      {"rebuilds", rebuilds},
+      {"steps_per_rebuild", rebuilds > 0 ? static_cast<double>(o.steps) / rebuilds : 0.0},
+      {"engine_bytes_per_particle", n > 0 ? engine_bytes / n : 0.0},
+      {"peak_rss_bytes_per_particle", n > 0 ? rss / n : 0.0},
+      {"digest", e.digest()},
+      {"bed", {{"loaded_from_state", loaded}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
+               {"settle_wall_seconds", bed.settle_seconds}, {"filling_height", bed.filling_height}}},
+      {"omp_wait_policy", wp ? wp : "default"},
+      {"cores", omp_get_num_procs()},
+      {"load_average_start", load0},
+      {"load_average_end", load1}};
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  auto ms = [](double s) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(4) << s * 1e3 << " ms";
+    return os.str();
+  };
+  auto share = [&](double s) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(1) << (s_step > 0 ? 100 * s / s_step : 0.0) << " %";
+    return os.str();
+  };
+  std::cout << std::setprecision(4);
+  std::cout << "config: " << c.source << "\n"
+            << "particles: " << n << " (A " << m.counts.A << ", B " << m.counts.B << "; glued "
+            << bed.glued_rotating + bed.glued_still << "), dt = " << m.dt << " s, skin = " << m.skin * 1e3 << " mm\n"
+            << "timed: " << o.steps << " shear steps on " << threads << " threads in " << seconds << " s wall ("
+            << cpu << " s CPU)\n"
+            << "particle-steps/s: " << std::fixed << std::setprecision(0) << ps << std::defaultfloat
+            << std::setprecision(4) << "\n"
+            << "per step: " << ms(s_step) << "\n"
+            << "  neighbour search  " << ms(s_neigh) << "  " << share(s_neigh) << "\n"
+            << "  contacts          " << ms(s_pairs) << "  " << share(s_pairs) << "\n"
+            << "  walls             " << ms(s_walls) << "  " << share(s_walls)
+            << "  (wall loop replayed " << o.wall_reps << "x on the final state)\n"
+            << "  integration       " << ms(s_integ) << "  " << share(s_integ)
+            << "  (kicks, drift, force gather, gravity)\n"
+            << "  other             " << ms(s_other) << "  " << share(s_other) << "\n"
+            << "neighbours/particle: " << (n > 0 ? 2.0 * pc.listed / n : 0.0)
+            << ", contacts/particle: " << (n > 0 ? 2.0 * pc.touching / n : 0.0) << " (+ "
+            << st.contacts - pc.touching << " wall contacts)\n"
+            << "rebuilds: " << rebuilds << " (" << (rebuilds > 0 ? static_cast<double>(o.steps) / rebuilds : 0.0)
+            << " steps each)\n"
+            << "memory: engine " << (n > 0 ? engine_bytes / n : 0.0) << " bytes/particle, peak RSS "
+            << (n > 0 ? rss / n : 0.0) << " bytes/particle\n"
+            << "digest: " << e.digest() << "\n"
+            << "OMP_WAIT_POLICY=" << (wp ? wp : "default") << ", load average " << load0 << " -> " << load1
+            << " on " << omp_get_num_procs() << " cores"
+            << (load0 > 0.5 * omp_get_num_procs() ? " (the machine was busy: wall-clock figures are not representative)" : "")
+            << "\n";
+  return 0;
+}
+}  // namespace
+
+void add_bench_command(CLI::App& app, CommandRegistry& reg) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* c = app.add_subcommand("bench", "prepare a config's bed (untimed), then time shear steps (docs/performance.md)");
+  c->add_option("config", o->config, "TOML config (default: the quick preset)");
+  c->add_option("--set", o->sets, "override a config key");
+  c->add_option("--steps,-n", o->steps, "shear steps timed (default 2000; 0: prepare only)");
+  c->add_option("--threads,-t", o->threads, "OpenMP threads (default: run.threads, then the OpenMP default)");
+  c->add_flag("--json", o->json, "one JSON object on stdout");
+  c->add_option("--state", o->state,
+                "HDF5 file of the prepared bed: loaded if it exists (it must match the config), else written");
+  c->add_option("--write-lammps", o->lammps,
+                "write the bed as a LAMMPS data file (+ FILE.params) for bench/lammps and bench/liggghts");
+  c->add_option("--wall-reps", o->wall_reps, "replays of the wall loop that measure the wall share (default 20)")
+      ->check(CLI::Range(1, 100000));
+  c->callback([o, &reg]() { reg.action = [o]() { return run_bench(*o); }; });
+}
+
+}  // namespace shz::cli

@@ -1,0 +1,102 @@
+// `shearzone bench`: the report's fields, the cached bed (--state) and the
+// LAMMPS export, on the tiny test cell.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_harness.hpp"
+
+namespace fs = std::filesystem;
+using namespace shz::test;
+
+namespace {
+nlohmann::json bench_json(const std::string& args, int& code) {
+  const CmdResult r = run_cli("bench " + tiny_config() + " --json " + args);
+  code = r.code;
+  // --json prints one object on stdout; run_cli merges stderr, which stays
+  // empty with --json except for errors.
+  const auto b = r.out.find('{');
+  if (r.code != 0 || b == std::string::npos) {
+    ADD_FAILURE() << r.out;
+    return {};
+  }
+  return nlohmann::json::parse(r.out.substr(b));
+}
+}  // namespace
+
+TEST(BenchCommand, ReportsPhasesAndReusesTheBedAcrossThreadCounts) {
+  const std::string dir = fresh_dir("bench");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  const nlohmann::json a = bench_json("--steps 200 --threads 1 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_FALSE(a["bed"]["loaded_from_state"].get<bool>());
+  EXPECT_TRUE(fs::exists(state));
+  EXPECT_EQ(a["steps"].get<long>(), 200);
+  EXPECT_EQ(a["threads"].get<int>(), 1);
+  const long n = a["particles"].get<long>();
+  EXPECT_GT(n, 50);
+  EXPECT_GT(a["particle_steps_per_second"].get<double>(), 0);
+  // The parts of a step add up to the measured step (other = the remainder,
+  // never negative), to rounding.
+  const auto& s = a["seconds_per_step"];
+  const double parts = s["neighbour_search"].get<double>() + s["contacts"].get<double>() + s["walls"].get<double>() +
+                       s["integration"].get<double>() + s["other"].get<double>();
+  EXPECT_NEAR(parts, s["total"].get<double>(), 1e-9 + 1e-9 * s["total"].get<double>());
+  for (const char* k : {"neighbour_search", "contacts", "walls", "integration", "other"}) EXPECT_GE(s[k].get<double>(), 0) << k;
+  // A settled bed: every particle has neighbours in the list, most touch.
+  EXPECT_GT(a["neighbours_per_particle"].get<double>(), a["contacts_per_particle"].get<double>());
+  EXPECT_GT(a["contacts_per_particle"].get<double>(), 2.0);
+  EXPECT_LT(a["engine_bytes_per_particle"].get<double>(), 1024.0);  // issue #6's memory target
+
+  // Same bed from the file on 2 threads: identical trajectory (determinism
+  // across thread counts, SPEC/DEVELOPERS).
+  const nlohmann::json b = bench_json("--steps 200 --threads 2 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_TRUE(b["bed"]["loaded_from_state"].get<bool>());
+  EXPECT_EQ(b["particles"].get<long>(), n);
+  EXPECT_EQ(b["digest"].get<std::string>(), a["digest"].get<std::string>());
+  fs::remove_all(dir);
+}
+
+TEST(BenchCommand, RefusesAStateOfAnotherConfigAndKeepsIt) {
+  const std::string dir = fresh_dir("bench_state");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  bench_json("--steps 0 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  const auto size = fs::file_size(state);
+  const auto mtime = fs::last_write_time(state);
+  const CmdResult r = run_cli("bench " + tiny_config() + " --steps 10 --set sample.seed=6 --state " + state);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("another configuration"), std::string::npos) << r.out;
+  EXPECT_EQ(fs::file_size(state), size);
+  EXPECT_EQ(fs::last_write_time(state), mtime);
+  fs::remove_all(dir);
+}
+
+TEST(BenchCommand, WritesTheFullCellForLammps) {
+  const std::string dir = fresh_dir("bench_lammps");
+  fs::create_directories(dir);
+  const std::string data = dir + "/bed.data";
+  int code = -1;
+  const nlohmann::json a = bench_json("--steps 0 --write-lammps " + data, code);
+  ASSERT_EQ(code, 0);
+  // tiny.toml is a 90-degree wedge: the data file holds 4 rotated copies.
+  const std::string text = read_file(data);
+  const std::string want = std::to_string(4 * a["particles"].get<long>()) + " atoms\n";
+  EXPECT_NE(text.find(want), std::string::npos) << text.substr(0, 300);
+  const std::string params = read_file(data + ".params");
+  EXPECT_NE(params.find("variable dt equal"), std::string::npos);
+  EXPECT_NE(params.find("variable Rs equal 0.02"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(BenchCommand, RejectsNegativeSteps) {
+  const CmdResult r = run_cli("bench " + tiny_config() + " --steps -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--steps"), std::string::npos) << r.out;
+}
