@@ -1,5 +1,7 @@
 #include "setup/preparation.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <map>
 
@@ -50,15 +52,22 @@ GlueResult glue_floor_layer(Engine& e, const ShearCell& cell, double gap_fractio
   GlueResult g;
   Particles& p = e.particles_mut();
   const double rs2 = cell.params.split_radius * cell.params.split_radius;
+  double R_max = 0;
+  for (double R : p.radius) R_max = std::max(R_max, R);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.motion[i] != static_cast<std::uint8_t>(Motion::Free)) continue;
     if (p.x[i].z - p.radius[i] >= gap_fraction * 2 * p.radius[i]) continue;
     const double r2 = p.x[i].x * p.x[i].x + p.x[i].y * p.x[i].y;
-    // A particle straddling the split stays free: glued to either side it
-    // would pass through the glued particles of the other side and crush the
-    // free particles caught between them (seen with the soft species).
+    // Near the split the layer stays free, in a band wide enough that the
+    // closest rotating and still glued particles leave a radial gap of at
+    // least the largest diameter. A narrower gap pinches a free particle
+    // caught in it between two kinematically driven walls: with the rule
+    // |r - R_s| < R (straddling particles only), 4 of the 35 laptop-study runs
+    // stopped at overlaps of 0.35-0.42 d, soft A particles at z ~ 1.5 mm
+    // squeezed between a rotating and a still glued particle, and the stored
+    // energy ejected particles at up to 1 m/s (40x the disk's rim speed).
     const double r = std::sqrt(r2), R = p.radius[i];
-    if (std::abs(r - cell.params.split_radius) < R) continue;
+    if (std::abs(r - cell.params.split_radius) < R + R_max) continue;
     const bool rot = r2 < rs2;
     p.motion[i] = static_cast<std::uint8_t>(rot ? Motion::GluedRotating : Motion::GluedStatic);
     p.v[i] = {};
