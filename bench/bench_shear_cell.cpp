@@ -39,6 +39,7 @@
 #include "core/rng.hpp"
 #include "engine/engine.hpp"
 #include "io/config_loader.hpp"
+#include "io/process_clock.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
@@ -105,20 +106,9 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-// CPU time of the whole process (all threads): on a loaded machine the 1-thread
-// figure per CPU second is far steadier than per wall second.
-double cpu_now() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-double load_average() {
-  std::ifstream f("/proc/loadavg");
-  double l = -1;
-  f >> l;
-  return l;
-}
+double now() { return io::wall_seconds_now(); }
+double cpu_now() { return io::process_cpu_seconds_now(); }
+using io::load_average;
 
 // ---------------------------------------------------------------------------
 // Micro-benchmarks of the contact law (only with --micro).

@@ -3,7 +3,6 @@
 // particle-steps per second, seconds per step by phase, neighbours and
 // contacts per particle, rebuilds and memory. docs/performance.md uses it.
 #include <omp.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,10 +20,10 @@
 #include "cli/lammps_export.hpp"
 #include "cli/model.hpp"
 #include "cli/simulation.hpp"
-#include "core/hash.hpp"
 #include "engine/engine.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
+#include "io/process_clock.hpp"
 #include "io/progress.hpp"
 
 namespace shz::cli {
@@ -43,28 +42,10 @@ struct BenchOptions {
   int wall_reps = 20;         // replays of the wall loop for the wall share
 };
 
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-double cpu_now() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-double load_average() {
-  std::ifstream f("/proc/loadavg");
-  double l = -1;
-  f >> l;
-  return l;
-}
-// Peak resident memory of the process (VmHWM) in bytes; 0 if unknown.
-double peak_rss_bytes() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
-  return 0;
-}
+using io::load_average;
+using io::peak_rss_bytes;
+double wall_now() { return io::wall_seconds_now(); }
+double cpu_now() { return io::process_cpu_seconds_now(); }
 
 // What decides the prepared bed: the resolved config without the keys that
 // only matter after preparation (the stored state is reusable across them).
@@ -76,11 +57,7 @@ std::string bed_hash(const SimConfig& c) {
   k.checkpoint = d.checkpoint;
   k.output = d.output;
   k.analysis = d.analysis;
-  k.source.clear();
-  const std::string t = io::resolved_config_toml(k);
-  Fnv1a h;
-  h.add(t.data(), t.size());
-  return h.hex();
+  return io::config_hash(k);
 }
 
 PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {

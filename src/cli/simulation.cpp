@@ -17,7 +17,6 @@
 #include "cli/model.hpp"
 #include "cli/run_outputs.hpp"
 #include "cli/snapshot_builder.hpp"
-#include "core/hash.hpp"
 #include "core/rng.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
@@ -107,11 +106,7 @@ std::string physics_hash(const SimConfig& c) {
   k.run.lambda_end = d.run.lambda_end;
   k.run.threads = d.run.threads;
   k.checkpoint = d.checkpoint;
-  k.source.clear();
-  Fnv1a h;
-  const std::string t = io::resolved_config_toml(k);
-  h.add(t.data(), t.size());
-  return h.hex();
+  return io::config_hash(k);
 }
 
 Engine make_engine(const Model& m, Particles p) {

@@ -32,6 +32,11 @@ SimConfig default_sim_config();
 // does not hold exactly the two species A and B.
 std::string resolved_config_toml(const SimConfig& config);
 
+// FNV-1a (16 hex digits) of resolved_config_toml with `source` ignored: two
+// configs hash alike exactly when every key has the same value. Callers reset
+// the keys that do not matter to them first (e.g. run.threads for a resume).
+std::string config_hash(const SimConfig& config);
+
 // Every valid dotted key ("cell.outer_radius", "species.A.diameter", ...).
 std::vector<std::string> config_keys();
 

@@ -2,6 +2,7 @@
 // through schema::value_text, so "differs" means "would be written differently".
 #include <string>
 
+#include "core/hash.hpp"
 #include "io/config_loader.hpp"
 #include "io/config_schema.hpp"
 
@@ -48,6 +49,15 @@ std::vector<std::string> config_differences(const SimConfig& a, const SimConfig&
   for (const auto& f : schema::fields())
     if (schema::value_text(f, a) != schema::value_text(f, b)) diff.push_back(f.key);
   return diff;
+}
+
+std::string config_hash(const SimConfig& config) {
+  SimConfig k = config;
+  k.source.clear();
+  const std::string t = resolved_config_toml(k);
+  Fnv1a h;
+  h.add(t.data(), t.size());
+  return h.hex();
 }
 
 }  // namespace shz::io

@@ -1,0 +1,41 @@
+#pragma once
+// Clocks and process figures for timing runs (`shearzone bench`,
+// bench_shear_cell): wall and CPU seconds, the machine's load, peak memory.
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <string>
+
+namespace shz::io {
+
+// Seconds on the monotonic clock.
+inline double wall_seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of the whole process (all threads): on a loaded machine the
+// one-thread figure per CPU second is far steadier than per wall second.
+inline double process_cpu_seconds_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// One-minute load average; -1 if unknown.
+inline double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return l;
+}
+
+// Peak resident memory of the process (VmHWM) in bytes; 0 if unknown.
+inline double peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0;
+}
+
+}  // namespace shz::io
