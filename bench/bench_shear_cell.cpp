@@ -178,7 +178,7 @@ struct Prepared {
   double settle_time = 0, settle_measure = 0, settle_seconds = 0, filling_height = 0;
 };
 
-Engine make_engine(const cli::Model& m) { return cli::empty_engine(m); }
+Engine make_engine(const cli::Model& m) { return cli::make_engine(m); }
 
 Prepared prepare(const Options& o) {
   Prepared p;

@@ -1,31 +1,16 @@
 #include "cli/bed_preparation.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/rng.hpp"
 #include "engine/engine.hpp"
+#include "io/process_clock.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
 namespace shz::cli {
-
-namespace {
-// As the run driver (src/cli/simulation.cpp): settling checked every 0.01 s
-// of simulated time, damped to a terminal fall speed of 0.1 m/s.
-constexpr double kCheckInterval = 0.01;
-constexpr double kTerminalSpeed = 0.1;
-
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
-
-Engine empty_engine(const Model& m) {
-  return Engine(Particles{}, m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
-}
 
 PreparedBed prepare_bed(const Model& m, double settle_energy,
                         const std::function<void(double, double)>& progress) {
@@ -34,10 +19,10 @@ PreparedBed prepare_bed(const Model& m, double settle_energy,
   PreparedBed p;
   Rng rng(cfg.sample.seed);
   InsertionResult ins = insert_random(m.cell, m.species, m.counts, cfg.prepare.insert_packing, rng);
-  Engine e(std::move(ins.particles), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
-  e.set_damping(settling_damping_rate(cfg.cell.gravity, kTerminalSpeed));
-  const long n_check = std::max(1L, std::lround(kCheckInterval / m.dt));
-  const double t0 = wall_now();
+  Engine e = make_engine(m, std::move(ins.particles));
+  e.set_damping(settling_damping_rate(cfg.cell.gravity, kSettleTerminalSpeed));
+  const long n_check = std::max(1L, std::lround(kSettleCheckInterval / m.dt));
+  const double t0 = io::wall_seconds_now();
   for (;;) {
     e.run(n_check);
     p.settle_measure = settling_measure(e, cfg.cell.gravity);
@@ -50,7 +35,7 @@ PreparedBed prepare_bed(const Model& m, double settle_energy,
       throw std::runtime_error(os.str());
     }
   }
-  p.settle_seconds = wall_now() - t0;
+  p.settle_seconds = io::wall_seconds_now() - t0;
   p.settle_steps = e.steps();
   p.settle_time = e.time();
   p.filling_height = measure_filling_height(e.particles(), m.cell, m.d_mean);

@@ -29,9 +29,6 @@ struct PreparedBed {
 PreparedBed prepare_bed(const Model& m, double settle_energy = 0,
                         const std::function<void(double t, double measure)>& progress = {});
 
-// Engine for the model with no particles yet (to restore a saved state into).
-Engine empty_engine(const Model& m);
-
 // The bundle's entries for the bed's preparation figures ("bed/..."), and back.
 void store_bed_info(DataBundle& b, const PreparedBed& p);
 PreparedBed load_bed_info(const DataBundle& b);

@@ -5,7 +5,6 @@
 #include <omp.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,11 +40,6 @@ struct BenchOptions {
   std::string lammps;         // LAMMPS data file of the bed
   int wall_reps = 20;         // replays of the wall loop for the wall share
 };
-
-using io::load_average;
-using io::peak_rss_bytes;
-double wall_now() { return io::wall_seconds_now(); }
-double cpu_now() { return io::process_cpu_seconds_now(); }
 
 // What decides the prepared bed: the resolved config without the keys that
 // only matter after preparation (the stored state is reusable across them).
@@ -112,7 +106,7 @@ int run_bench(const BenchOptions& o) {
     throw std::invalid_argument("--write-lammps " + o.lammps + " is a directory");
   const int threads = o.threads > 0 ? o.threads : (c.run.threads > 0 ? c.run.threads : omp_get_max_threads());
   omp_set_num_threads(threads);
-  const double load0 = load_average();
+  const double load0 = io::load_average();
   if (!o.json)
     std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
@@ -127,7 +121,7 @@ int run_bench(const BenchOptions& o) {
     if (!o.json) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
   }
 
-  Engine e = empty_engine(m);
+  Engine e = make_engine(m);
   e.restore(bed.state);
   const long n = static_cast<long>(e.particles().size());
   const long r0 = e.rebuilds();
@@ -139,14 +133,14 @@ int run_bench(const BenchOptions& o) {
   po.quantity = "step";
   io::Progress progress("bench", static_cast<double>(o.steps), tty, {}, po);
   const long chunk = std::max(1L, std::min(o.steps, 500L));
-  const double c0 = cpu_now(), t0 = wall_now();
+  const double c0 = io::process_cpu_seconds_now(), t0 = io::wall_seconds_now();
   for (long done = 0; done < o.steps;) {
     const long k = std::min(chunk, o.steps - done);
     e.run(k);
     done += k;
     progress.update(static_cast<double>(done));
   }
-  const double seconds = wall_now() - t0, cpu = cpu_now() - c0;
+  const double seconds = io::wall_seconds_now() - t0, cpu = io::process_cpu_seconds_now() - c0;
   progress.finish();
   const PhaseTimes ph = e.phase_times();
   const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
@@ -154,18 +148,18 @@ int run_bench(const BenchOptions& o) {
   const EngineStats st = e.stats();
   const long rebuilds = e.rebuilds() - r0;
   const double ps = o.steps > 0 && seconds > 0 ? static_cast<double>(n) * o.steps / seconds : 0.0;
-  const double per = o.steps > 0 ? 1.0 / o.steps : 0.0;
+  const double per = ph.steps > 0 ? 1.0 / static_cast<double>(ph.steps) : 0.0;
   // Per step: the engine's own parts; walls are replayed apart and taken out
   // of the particle loop; "other" is the driver's share (chunking, progress).
   const double s_neigh = ph.neighbour * per, s_pairs = ph.pairs * per;
   const double s_walls = std::min(walls, ph.particles * per);
   const double s_integ = (ph.drift + ph.particles) * per - s_walls;
   const double s_step = seconds * per;
-  const double s_other = std::max(0.0, s_step - s_neigh - s_pairs - s_walls - s_integ);
+  const double s_other = std::max(0.0, s_step - ph.total() * per);
   const double engine_bytes = static_cast<double>(e.memory_bytes());
-  const double rss = peak_rss_bytes();
+  const double rss = io::peak_rss_bytes();
   const char* wp = std::getenv("OMP_WAIT_POLICY");
-  const double load1 = load_average();
+  const double load1 = io::load_average();
 
   nlohmann::json j = {
       {"config", c.source},

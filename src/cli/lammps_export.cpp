@@ -17,7 +17,7 @@ DataBundle replicate_to_full_cell(const Model& m, const DataBundle& wedge_state,
     copies = 1;
     return wedge_state;
   }
-  Engine we = empty_engine(m);
+  Engine we = make_engine(m);
   we.restore(wedge_state);
   const Particles& p = we.particles();
   copies = static_cast<int>(std::lround(2 * kPi / m.cell.wedge.angle));

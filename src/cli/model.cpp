@@ -33,6 +33,10 @@ Model build_model(const SimConfig& c) {
   return m;
 }
 
+Engine make_engine(const Model& m, Particles p) {
+  return Engine(std::move(p), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
+}
+
 EngineConfig Model::engine_config() const {
   EngineConfig e;
   e.dt = dt;

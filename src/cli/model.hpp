@@ -31,4 +31,8 @@ struct Model {
 // Throws std::invalid_argument with a one-line reason for impossible input.
 Model build_model(const SimConfig& c);
 
+// The engine for the model's cell, wedge, pair table and time step, holding
+// `p` (none: to restore a saved state into).
+Engine make_engine(const Model& m, Particles p = {});
+
 }  // namespace shz::cli

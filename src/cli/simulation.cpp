@@ -61,8 +61,6 @@ struct SignalGuard {
 
 enum Phase : int { kSettle = 0, kShear = 1, kDone = 2 };
 
-constexpr double kSettleCheckInterval = 0.01;  // [s] simulated time between settling checks
-constexpr double kSettleTerminalSpeed = 0.1;   // [m/s] see settling_damping_rate
 constexpr long kMaxChunk = 200;                // steps between polls of signals and clocks
 
 // What the driver must remember besides the engine (checkpointed).
@@ -109,10 +107,6 @@ std::string physics_hash(const SimConfig& c) {
   return io::config_hash(k);
 }
 
-Engine make_engine(const Model& m, Particles p) {
-  return Engine(std::move(p), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
-}
-
 class Driver {
  public:
   Driver(Model model, io::RunDirectory dir, const RunRequest& req)
@@ -141,7 +135,7 @@ class Driver {
         s.load(b);
         if (s.config_hash != physics_hash(m_.config))
           throw std::runtime_error("checkpoint was written under a different configuration");
-        Engine e = make_engine(m_, Particles{});
+        Engine e = make_engine(m_);
         e.restore(b);
         engine_ = std::make_unique<Engine>(std::move(e));
         st_ = s;

@@ -59,6 +59,15 @@ inline bool cylinder_may_touch(const AxialCylinder& c, double r2, double R) {
   const double lim = c.radius + R;
   return !(lim > 0 && r2 > lim * lim * (1 + 1e-9));
 }
+
+// Contact of a sphere (centre x, r2 = x^2 + y^2, radius R) with wall wi of ws,
+// floors first (nf of them), then cylinders; xi <= 0 when apart. The one
+// place the particle loop and Engine::wall_seconds_per_step find wall contacts.
+inline WallTouch touch_wall(const WallSet& ws, int nf, int wi, const Vec3& x, double r2, double R) {
+  if (wi < nf) return ws.floors[wi].touch(x, R);
+  if (cylinder_may_touch(ws.cylinders[wi - nf], r2, R)) return ws.cylinders[wi - nf].touch(x, R);
+  return WallTouch{};
+}
 }  // namespace
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
@@ -482,12 +491,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
       const std::uint8_t was = wall_touch_[i];
       std::uint8_t now = 0;
       for (int wi = 0; wi < nw; ++wi) {
-        WallTouch wt;
-        if (wi < nf) {
-          wt = walls_.floors[wi].touch(s.x, R);
-        } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
-          wt = walls_.cylinders[wi - nf].touch(s.x, R);
-        }
+        const WallTouch wt = touch_wall(walls_, nf, wi, s.x, r2, R);
         if (wt.xi <= 0) {
           if (was & (1u << wi)) {
             p_.wall_history[wi][i] = {};
@@ -542,12 +546,7 @@ double Engine::wall_seconds_per_step(int reps) const {
       const PairParams& wp = table_.wall(p_.species[i]);
       const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
       for (int wi = 0; wi < nw; ++wi) {
-        WallTouch wt;
-        if (wi < nf) {
-          wt = walls_.floors[wi].touch(s.x, R);
-        } else if (cylinder_may_touch(walls_.cylinders[wi - nf], r2, R)) {
-          wt = walls_.cylinders[wi - nf].touch(s.x, R);
-        }
+        const WallTouch wt = touch_wall(walls_, nf, wi, s.x, r2, R);
         if (wt.xi <= 0) continue;
         const WallContactResult c = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], dt);
         sink += c.c.force.z + c.torque.z;

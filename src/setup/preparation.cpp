@@ -1,7 +1,6 @@
 #include "setup/preparation.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <map>
 

@@ -13,6 +13,12 @@ namespace shz {
 // before shearing; the settled packing is then relaxed without it.
 double settling_damping_rate(double gravity, double terminal_speed);
 
+// The preparation's settling schedule, shared by the run driver and
+// `shearzone bench` so that both settle the same bed: the damped terminal fall
+// speed [m/s] and the simulated time between settling checks [s].
+inline constexpr double kSettleTerminalSpeed = 0.1;
+inline constexpr double kSettleCheckInterval = 0.01;
+
 // Mean kinetic energy per free particle divided by m_mean g d_mean: the
 // dimensionless settling measure compared with prepare.settle_energy.
 double settling_measure(const Engine& e, double gravity);
