@@ -39,6 +39,7 @@ struct BenchOptions {
   std::string state;          // cached prepared bed (HDF5)
   std::string lammps;         // LAMMPS data file of the bed
   int wall_reps = 20;         // replays of the wall loop for the wall share
+  std::string kernel;         // pair kernel (empty: SHZ_PAIR_KERNEL, then auto)
 };
 
 // What decides the prepared bed: the resolved config without the keys that
@@ -101,7 +102,16 @@ int run_bench(const BenchOptions& o) {
   if (o.steps < 0) throw std::invalid_argument("--steps must be >= 0 (got " + std::to_string(o.steps) + ")");
   if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + std::to_string(o.threads) + ")");
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
-  const Model m = build_model(c);  // bad input fails here, before anything runs or is written
+  Model m = build_model(c);  // bad input fails here, before anything runs or is written
+  if (!o.kernel.empty()) {
+    try {
+      m.pair_kernel = parse_pair_kernel(o.kernel);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--kernel: ") + e.what());
+    }
+    if (!pair_kernel_supported(m.pair_kernel))
+      throw std::invalid_argument("--kernel " + o.kernel + ": not supported by this CPU or build (use auto)");
+  }
   if (!o.lammps.empty() && fs::is_directory(o.lammps))
     throw std::invalid_argument("--write-lammps " + o.lammps + " is a directory");
   const int threads = o.threads > 0 ? o.threads : (c.run.threads > 0 ? c.run.threads : omp_get_max_threads());
@@ -171,6 +181,7 @@ int run_bench(const BenchOptions& o) {
       {"skin", m.skin},
       {"steps", o.steps},
       {"threads", threads},
+      {"kernel", pair_kernel_name(e.pair_kernel())},
       {"wall_seconds", seconds},
       {"cpu_seconds", cpu},
       {"particle_steps_per_second", ps},
@@ -210,7 +221,8 @@ int run_bench(const BenchOptions& o) {
   std::cout << "config: " << c.source << "\n"
             << "particles: " << n << " (A " << m.counts.A << ", B " << m.counts.B << "; glued "
             << bed.glued_rotating + bed.glued_still << "), dt = " << m.dt << " s, skin = " << m.skin * 1e3 << " mm\n"
-            << "timed: " << o.steps << " shear steps on " << threads << " threads in " << seconds << " s wall ("
+            << "timed: " << o.steps << " shear steps on " << threads << " threads (pair kernel "
+            << pair_kernel_name(e.pair_kernel()) << ") in " << seconds << " s wall ("
             << cpu << " s CPU)\n"
             << "particle-steps/s: " << std::fixed << std::setprecision(0) << ps << std::defaultfloat
             << std::setprecision(4) << "\n"
@@ -250,6 +262,9 @@ void add_bench_command(CLI::App& app, CommandRegistry& reg) {
                 "HDF5 file of the prepared bed: loaded if it exists (it must match the config), else written");
   c->add_option("--write-lammps", o->lammps,
                 "write the bed as a LAMMPS data file (+ FILE.params) for bench/lammps and bench/liggghts");
+  c->add_option("--kernel", o->kernel,
+                 "pair-loop SIMD width: auto, scalar, sse2, avx2, avx512 (default: SHZ_PAIR_KERNEL, then auto; "
+                 "all give the same results)");
   c->add_option("--wall-reps", o->wall_reps, "replays of the wall loop that measure the wall share (default 20)")
       ->check(CLI::Range(1, 100000));
   c->callback([o, &reg]() { reg.action = [o]() { return run_bench(*o); }; });

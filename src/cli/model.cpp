@@ -1,6 +1,7 @@
 #include "cli/model.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,6 +31,16 @@ Model build_model(const SimConfig& c) {
   m.dt = c.run.dt > 0 ? c.run.dt : c.run.dt_fraction * tr;
   m.d_mean = (m.counts.A * m.species[0].diameter + m.counts.B * m.species[1].diameter) / m.counts.total();
   if (c.cell.omega == 0) throw std::invalid_argument("cell.omega = 0: the disk must turn to shear the sample");
+  if (const char* k = std::getenv("SHZ_PAIR_KERNEL"); k != nullptr && *k != '\0') {
+    try {
+      m.pair_kernel = parse_pair_kernel(k);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("environment variable SHZ_PAIR_KERNEL: ") + e.what());
+    }
+    if (!pair_kernel_supported(m.pair_kernel))
+      throw std::invalid_argument(std::string("environment variable SHZ_PAIR_KERNEL=") + k +
+                                  ": not supported by this CPU or build (use auto)");
+  }
   return m;
 }
 
@@ -42,6 +53,7 @@ EngineConfig Model::engine_config() const {
   e.dt = dt;
   e.skin = skin;
   e.gravity = {0, 0, -config.cell.gravity};
+  e.kernel = pair_kernel;
   return e;
 }
 

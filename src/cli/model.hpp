@@ -22,6 +22,10 @@ struct Model {
   double rayleigh_A = 0, rayleigh_B = 0;  // [s]
   double d_mean = 0;              // number-weighted mean diameter of the sample [m]
   double omega = 0;
+  // SIMD width of the engine's pair loop: the environment variable
+  // SHZ_PAIR_KERNEL (auto, scalar, sse2, avx2, avx512; default auto), or
+  // `shearzone bench --kernel`. Speed only: every kernel gives the same bits.
+  PairKernel pair_kernel = PairKernel::Auto;
 
   EngineConfig engine_config() const;
   long shear_steps() const;       // steps from the start of shearing to lambda_end

@@ -6,28 +6,38 @@
 // Pure functions: kinematics + pair parameters + old history in, forces and new
 // history out. No loops, no storage, no knowledge of neighbour lists or walls,
 // so it can be unit-tested alone and called from a device kernel later.
+//
+// The number type T is double, or a SIMD pack of W doubles (core/simd_pack.hpp)
+// that evaluates W contacts at once (engine/pair_kernel_impl.hpp). The law is
+// written without branches (select() picks per lane), so one source serves
+// both and each lane of a pack gives the bits the double version gives.
 #include <cmath>
 
 #include "contact/pair_params.hpp"
+#include "core/lane_math.hpp"
 #include "core/vec3.hpp"
 
 namespace shz {
 
 // Geometry and relative motion of one contact, seen from body i.
-struct ContactKinematics {
-  Vec3 n;          // unit normal from j to i
-  double xi = 0;   // overlap (> 0 in contact)
-  double R_star = 0;
-  Vec3 v_c;        // velocity of i's contact point relative to j's
+template <class T>
+struct TContactKinematics {
+  TVec3<T> n;      // unit normal from j to i
+  T xi{};          // overlap (> 0 in contact)
+  T R_star{};
+  TVec3<T> v_c;    // velocity of i's contact point relative to j's
 };
+using ContactKinematics = TContactKinematics<double>;
 
-struct ContactForce {
-  Vec3 force;      // total force on i (normal + tangential)
-  Vec3 f_t;        // tangential part, for torques
-  double f_n = 0;  // normal force magnitude (>= 0)
-  Vec3 history;    // new elastic tangential force (stored per contact)
-  bool sliding = false;
+template <class T>
+struct TContactForce {
+  TVec3<T> force;    // total force on i (normal + tangential)
+  TVec3<T> f_t;      // tangential part, for torques
+  T f_n{};           // normal force magnitude (>= 0)
+  TVec3<T> history;  // new elastic tangential force (stored per contact)
+  decltype(T{} > T{}) sliding{};  // per lane: the Coulomb cap acted
 };
+using ContactForce = TContactForce<double>;
 
 // State of a sphere as the contact law needs it.
 struct SphereState {
@@ -37,57 +47,87 @@ struct SphereState {
 
 // Rotate a stored tangential elastic force into the tangent plane of n,
 // keeping its magnitude (Luding 2008 eq. 17): the contact may have rolled.
-inline Vec3 project_history(const Vec3& h, const Vec3& n) {
-  const double h2 = norm2(h);
-  if (h2 == 0.0) return h;
-  Vec3 p = h - dot(h, n) * n;
-  const double p2 = norm2(p);
-  if (p2 == 0.0) return Vec3{};
-  return p * std::sqrt(h2 / p2);
+// A zero history stays as it is; one parallel to n has no tangential part.
+template <class T>
+inline TVec3<T> project_history(const TVec3<T>& h, const TVec3<T>& n) {
+  const T h2 = norm2(h);
+  const TVec3<T> p = h - dot(h, n) * n;
+  const T p2 = norm2(p);
+  const T zero(0.0);
+  const TVec3<T> scaled = p * sqrt_of(h2 / p2);  // not used where p2 = 0 (0/0)
+  return select(h2 == zero, h, select(p2 == zero, TVec3<T>{}, scaled));
 }
 
-inline ContactForce contact_force(const ContactKinematics& k, const PairParams& pp, const Vec3& history,
-                                  double dt) {
-  ContactForce out;
-  const double sqrt_xi = std::sqrt(k.xi);
-  const double sqrt_Rxi = std::sqrt(k.R_star * k.xi);
-  const double rho = (4.0 / 3.0) * pp.E_star * std::sqrt(k.R_star);
-  const double vn = dot(k.v_c, k.n);  // = -xi_dot
-  const double xi_dot = -vn;
-  const double fn = rho * k.xi * sqrt_xi + 1.5 * pp.A_n * rho * sqrt_xi * xi_dot;
-  out.f_n = fn > 0.0 ? fn : 0.0;  // never attractive
+// P: PairParams, or the same fields as packs (one pair per lane).
+template <class T, class P>
+inline TContactForce<T> contact_force(const TContactKinematics<T>& k, const P& pp, const TVec3<T>& history,
+                                      double dt) {
+  TContactForce<T> out;
+  const T zero(0.0);
+  const T sqrt_xi = sqrt_of(k.xi);
+  const T sqrt_Rxi = sqrt_of(k.R_star * k.xi);
+  const T rho = (4.0 / 3.0) * T(pp.E_star) * sqrt_of(k.R_star);
+  const T vn = dot(k.v_c, k.n);  // = -xi_dot
+  const T xi_dot = -vn;
+  const T fn = rho * k.xi * sqrt_xi + T(1.5) * T(pp.A_n) * rho * sqrt_xi * xi_dot;
+  out.f_n = select(fn > zero, fn, zero);  // never attractive
 
-  const Vec3 v_t = k.v_c - vn * k.n;
-  Vec3 f_el = project_history(history, k.n);
-  const double k_t = 8.0 * pp.G_star * sqrt_Rxi;
-  f_el -= (k_t * dt) * v_t;
-  Vec3 f_t = f_el - (pp.A_t * sqrt_Rxi) * v_t;
-  const double cap = pp.mu * out.f_n;
-  const double ft2 = norm2(f_t);
-  if (ft2 > cap * cap) {
-    // Sliding: Coulomb force along the trial direction; the spring is reset to
-    // it so that the contact sticks again as soon as the drive relaxes.
-    f_t = ft2 > 0.0 ? f_t * (cap / std::sqrt(ft2)) : Vec3{};
-    f_el = f_t;
-    out.sliding = true;
-  }
-  out.f_t = f_t;
-  out.history = f_el;
-  out.force = out.f_n * k.n + f_t;
+  const TVec3<T> v_t = k.v_c - vn * k.n;
+  TVec3<T> f_el = project_history(history, k.n);
+  const T k_t = T(8.0) * T(pp.G_star) * sqrt_Rxi;
+  f_el -= (k_t * T(dt)) * v_t;
+  const TVec3<T> f_t = f_el - (T(pp.A_t) * sqrt_Rxi) * v_t;
+  const T cap = T(pp.mu) * out.f_n;
+  const T ft2 = norm2(f_t);
+  // Sliding: Coulomb force along the trial direction; the spring is reset to
+  // it so that the contact sticks again as soon as the drive relaxes.
+  out.sliding = ft2 > cap * cap;
+  const TVec3<T> f_slide = select(ft2 > zero, f_t * (cap / sqrt_of(ft2)), TVec3<T>{});
+  out.f_t = select(out.sliding, f_slide, f_t);
+  out.history = select(out.sliding, f_slide, f_el);
+  out.force = out.f_n * k.n + out.f_t;
   return out;
 }
 
-// Kinematics of a sphere–sphere contact; returns xi <= 0 when apart.
-inline ContactKinematics sphere_kinematics(const SphereState& i, const SphereState& j) {
-  ContactKinematics k;
-  const Vec3 d = i.x - j.x;
-  const double dist = norm(d);
-  k.xi = i.R + j.R - dist;
-  if (k.xi <= 0.0 || dist == 0.0) { k.xi = k.xi > 0.0 ? 0.0 : k.xi; return k; }
-  k.n = d * (1.0 / dist);
-  k.R_star = effective_radius(i.R, j.R);
-  k.v_c = (i.v - j.v) - cross(i.R * i.w + j.R * j.w, k.n);
+// Separation of two spheres: d = x_i - x_j, its length, and the overlap
+// xi = R_i + R_j - |d| (> 0: touching; coincident centres count as apart).
+template <class T>
+struct TSeparation {
+  TVec3<T> d;
+  T dist{}, xi{};
+};
+template <class T>
+inline TSeparation<T> separation(const TVec3<T>& xi, const TVec3<T>& xj, const T& Ri, const T& Rj) {
+  TSeparation<T> s;
+  s.d = xi - xj;
+  s.dist = sqrt_of(norm2(s.d));
+  const T zero(0.0);
+  const T xi0 = Ri + Rj - s.dist;
+  s.xi = select(s.dist == zero, select(xi0 > zero, zero, xi0), xi0);
+  return s;
+}
+
+// Kinematics of a touching pair from its separation (meaningless when apart).
+template <class T>
+inline TContactKinematics<T> sphere_kinematics(const TSeparation<T>& s, const TVec3<T>& vi, const TVec3<T>& wi,
+                                               const T& Ri, const TVec3<T>& vj, const TVec3<T>& wj, const T& Rj) {
+  TContactKinematics<T> k;
+  k.xi = s.xi;
+  k.n = s.d * (T(1.0) / s.dist);
+  k.R_star = effective_radius(Ri, Rj);
+  k.v_c = (vi - vj) - cross(Ri * wi + Rj * wj, k.n);
   return k;
+}
+
+// Kinematics of a sphere–sphere contact; xi <= 0 (and the rest zero) when apart.
+inline ContactKinematics sphere_kinematics(const SphereState& i, const SphereState& j) {
+  const TSeparation<double> s = separation(i.x, j.x, i.R, j.R);
+  if (s.xi <= 0.0) {
+    ContactKinematics k;
+    k.xi = s.xi;
+    return k;
+  }
+  return sphere_kinematics(s, i.v, i.w, i.R, j.v, j.w, j.R);
 }
 
 struct PairContactResult {

@@ -38,7 +38,8 @@ inline PairParams make_pair_params(const Material& a, const Material& b, double 
   p.A_t = 2.0 * A_n * p.E_star;  // Parteli & Poeschel 2016
   return p;
 }
-inline double effective_radius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
+template <class T>
+inline T effective_radius(const T& Ri, const T& Rj) { return Ri * Rj / (Ri + Rj); }
 
 // Dense table of pair parameters for n species, plus one wall entry per species.
 class PairTable {

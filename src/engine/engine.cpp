@@ -75,6 +75,8 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
   if (walls_.count() > kMaxWalls) throw std::invalid_argument("engine: too many walls");
   rot_plus_ = wedge_.rotation(+1);
   rot_minus_ = wedge_.rotation(-1);
+  kernel_ = resolve_pair_kernel(cfg_.kernel);
+  pair_fn_ = pair_kernel_function(kernel_);
 }
 
 void Engine::ensure_forces() {
@@ -407,50 +409,31 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   split_pairs_.range(tid, tn, np, q0, q1);
   split_particles_.range(tid, tn, n, p0, p1);
   double clock0 = tn > 1 ? omp_get_wtime() : 0.0;
-  // Pair forces. Apart: xi and zeros (skipped when already zero, see
-  // PairList). Touching: the contact law; the torques -R (n x f_t) are
-  // formed in the gather, exactly as sphere_contact forms them.
-  for (long q = q0; q < q1; ++q) {
-    const int a = pa[q], b = pb[q];
-    SphereState sa{x[a], v[a], w[a], radius[a]};
-    SphereState sb{x[b], v[b], w[b], radius[b]};
-    const int k = pimg[q];
-    if (k != 0) {
-      const RotZ& r = k > 0 ? rot_plus_ : rot_minus_;
-      sb.x = r(sb.x); sb.v = r(sb.v); sb.w = r(sb.w);
-    }
-    // The steps of sphere_contact (contact_law.hpp), called one by one so
-    // that nothing is computed or zeroed for pairs that are apart.
-    const ContactKinematics kin = sphere_kinematics(sa, sb);
-    if (kin.xi <= 0) {
-      if (pover[q] >= 0) {
-        pforce[q] = {};
-        pnxf[q] = {};
-        phist[q] = {};
-      }
-      pover[q] = kin.xi;
-      continue;
-    }
-    const PairParams& pp = table_.pair(species[a], species[b]);
-    const ContactForce c = contact_force(kin, pp, phist[q], pair_dt);
-    const Vec3 nxf = cross(kin.n, c.f_t);
-    pover[q] = kin.xi;
-    pforce[q] = c.force;
-    pnxf[q] = nxf;
-    phist[q] = c.history;
-    if (scatter) {
-      pf[a] += c.force;
-      pt[a] += (-sa.R) * nxf;
-      if (k == 0) {
-        pf[b] -= c.force;
-        pt[b] += (-sb.R) * nxf;
-      } else {
-        const RotZ& back = k > 0 ? rot_minus_ : rot_plus_;
-        pf[b] -= back(c.force);
-        pt[b] += back((-sb.R) * nxf);
-      }
-    }
+  // Pair forces (engine/pair_kernel.hpp): xi for every pair, the contact law
+  // for touching ones; scattered into p_.f, p_.t on one thread.
+  PairKernelArgs args;
+  args.a = pa;
+  args.b = pb;
+  args.image = pimg;
+  args.force = pforce;
+  args.nxf = pnxf;
+  args.history = phist;
+  args.overlap = pover;
+  args.x = x;
+  args.v = v;
+  args.w = w;
+  args.radius = radius;
+  args.species = species;
+  args.table = table_.size() > 0 ? &table_.pair(0, 0) : nullptr;
+  args.n_species = table_.size();
+  args.rot_plus = rot_plus_;
+  args.rot_minus = rot_minus_;
+  args.dt = pair_dt;
+  if (scatter) {
+    args.scatter_force = pf;
+    args.scatter_torque = pt;
   }
+  pair_fn_(args, q0, q1);
   if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;
   // Every pair is done before any particle gathers.
 #pragma omp barrier

@@ -8,6 +8,7 @@
 
 #include "contact/pair_params.hpp"
 #include "core/data_bundle.hpp"
+#include "engine/pair_kernel.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
 #include "geometry/walls.hpp"
@@ -21,6 +22,9 @@ struct EngineConfig {
   Vec3 gravity{0, 0, -9.81};
   double damping = 0;          // background viscous damping rate [1/s] (preparation only)
   int sort_every = 20;         // re-sort particles by cell every this many rebuilds
+  // SIMD width of the pair loop (engine/pair_kernel.hpp): speed only, every
+  // choice gives the same bits. Auto: the widest this CPU supports.
+  PairKernel kernel = PairKernel::Auto;
 };
 
 struct EngineStats {
@@ -74,6 +78,7 @@ class Engine {
   double time() const { return time_; }
   long steps() const { return steps_; }
   long rebuilds() const { return rebuilds_; }
+  PairKernel pair_kernel() const { return kernel_; }  // resolved (never Auto)
 
   EngineStats stats() const;
   const PhaseTimes& phase_times() const { return phase_; }
@@ -130,6 +135,8 @@ class Engine {
   PhaseTimes phase_;
   double pairs_done_clock_ = 0;  // thread 0's clock when the pair loop's barrier released
   RotZ rot_plus_, rot_minus_;
+  PairKernel kernel_ = PairKernel::Scalar;
+  PairKernelFn pair_fn_ = nullptr;
   double glued_omega_ = 0;
   double time_ = 0;
   long steps_ = 0;

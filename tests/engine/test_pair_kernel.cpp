@@ -1,0 +1,100 @@
+// The SIMD pair kernels (engine/pair_kernel.hpp) against the scalar one: a
+// dense, two-species, sheared packing in a periodic wedge (so that image
+// pairs, sliding and sticking contacts, opening and closing contacts all
+// occur) must give bit-identical per-pair results and states for every
+// width this CPU supports. The expected values are the scalar kernel's own,
+// which the contact-law tests check against theory.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/constants.hpp"
+#include "engine_fixtures.hpp"
+
+namespace shz {
+namespace {
+
+Engine dense_wedge(PairKernel kernel) {
+  PairTable t(2);
+  const Material soft = test::soft_material(0.3), hard{5e6, 0.45, 0.2};
+  t.pair(0, 0) = make_pair_params(soft, soft, 4.1e-6);
+  t.pair(1, 1) = make_pair_params(hard, hard, 4.1e-6);
+  t.pair(0, 1) = t.pair(1, 0) = make_pair_params(soft, hard, 4.1e-6);
+  t.wall(0) = make_pair_params(soft, soft, 4.1e-6);
+  t.wall(1) = make_pair_params(hard, hard, 4.1e-6);
+  // A gas in a 60 degree sector of a cylinder, compressed by gravity onto the
+  // floor within the run; species alternate.
+  Particles p = test::random_gas(450, 1.2e-3, 0.03, 0.03, 0.3, 7, kPi / 3);
+  for (std::size_t i = 0; i < p.size(); ++i) p.species[i] = static_cast<std::int32_t>(i % 2);
+  for (auto& w : p.w) w = {50, -30, 20};
+  EngineConfig cfg;
+  cfg.dt = 2e-6;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, -200};
+  cfg.kernel = kernel;
+  Wedge wd;
+  wd.angle = kPi / 3;
+  WallSet walls = test::cylinder_walls(0.03);
+  walls.floors[0].omega_inner = walls.floors[0].omega_outer = 5;  // shear the bottom layer
+  return Engine(std::move(p), walls, wd, t, cfg);
+}
+
+bool same_bits(const std::vector<Vec3>& u, const std::vector<Vec3>& v) {
+  return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(PairKernel, EveryWidthGivesTheScalarBits) {
+  Engine ref = dense_wedge(PairKernel::Scalar);
+  ref.run(8000);
+  long touching = 0, images = 0;
+  for (std::size_t q = 0; q < ref.pairs().size(); ++q) {
+    touching += ref.pairs().overlap[q] > 0;
+    images += ref.pairs().overlap[q] > 0 && ref.pairs().image[q] != 0;
+  }
+  // The test means something only if contacts, image contacts and apart pairs exist.
+  ASSERT_GT(touching, 150) << "pairs " << ref.pairs().size();
+  ASSERT_GT(images, 5) << images;
+  ASSERT_LT(touching, static_cast<long>(ref.pairs().size()));
+  int tried = 0;
+  for (PairKernel k : {PairKernel::SSE2, PairKernel::AVX2, PairKernel::AVX512}) {
+    if (!pair_kernel_supported(k)) continue;
+    ++tried;
+    Engine e = dense_wedge(k);
+    EXPECT_EQ(e.pair_kernel(), k);
+    e.run(8000);
+    EXPECT_EQ(e.digest(), ref.digest()) << pair_kernel_name(k);
+    EXPECT_TRUE(same_bits(e.pairs().force, ref.pairs().force)) << pair_kernel_name(k);
+    EXPECT_TRUE(same_bits(e.pairs().nxf, ref.pairs().nxf)) << pair_kernel_name(k);
+    EXPECT_TRUE(same_bits(e.pairs().history, ref.pairs().history)) << pair_kernel_name(k);
+    EXPECT_TRUE(same_bits(e.particles().f, ref.particles().f)) << pair_kernel_name(k);
+    EXPECT_TRUE(same_bits(e.particles().t, ref.particles().t)) << pair_kernel_name(k);
+  }
+  // SSE2 is part of every x86-64 CPU, so at least one vector width ran there.
+#if defined(__x86_64__)
+  EXPECT_GE(tried, 1);
+#endif
+}
+
+TEST(PairKernel, AutoPicksASupportedWidth) {
+  const PairKernel k = resolve_pair_kernel(PairKernel::Auto);
+  EXPECT_NE(k, PairKernel::Auto);
+  EXPECT_TRUE(pair_kernel_supported(k));
+  EXPECT_EQ(dense_wedge(PairKernel::Auto).pair_kernel(), k);
+}
+
+TEST(PairKernel, NamesParseAndBadNamesAreRejected) {
+  for (PairKernel k : {PairKernel::Auto, PairKernel::Scalar, PairKernel::SSE2, PairKernel::AVX2, PairKernel::AVX512})
+    EXPECT_EQ(parse_pair_kernel(pair_kernel_name(k)), k);
+  try {
+    parse_pair_kernel("avx1024");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("avx1024"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("avx512"), std::string::npos) << e.what();
+  }
+  for (PairKernel k : {PairKernel::AVX2, PairKernel::AVX512})
+    if (!pair_kernel_supported(k)) EXPECT_THROW(pair_kernel_function(k), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace shz
