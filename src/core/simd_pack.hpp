@@ -15,6 +15,7 @@
 // dependency for ~80 lines.
 #include <immintrin.h>
 
+#include <cstdint>
 #include <cstring>
 
 namespace shz {
@@ -26,9 +27,19 @@ template <> struct DoubleVector<2> { typedef double type __attribute__((vector_s
 template <> struct DoubleVector<4> { typedef double type __attribute__((vector_size(32))); };
 template <> struct DoubleVector<8> { typedef double type __attribute__((vector_size(64))); };
 
+template <int W> struct IndexVector;  // W int32
+template <> struct IndexVector<2> { typedef int type __attribute__((vector_size(8))); };
+template <> struct IndexVector<4> { typedef int type __attribute__((vector_size(16))); };
+template <> struct IndexVector<8> { typedef int type __attribute__((vector_size(32))); };
+template <int W> struct ByteVector;   // W int8
+template <> struct ByteVector<2> { typedef signed char type __attribute__((vector_size(2))); };
+template <> struct ByteVector<4> { typedef signed char type __attribute__((vector_size(4))); };
+template <> struct ByteVector<8> { typedef signed char type __attribute__((vector_size(8))); };
+
 template <int W>
 struct Pack {
   using V = typename DoubleVector<W>::type;
+  using Index = typename IndexVector<W>::type;
   V v;
 
   Pack() = default;
@@ -36,6 +47,47 @@ struct Pack {
   Pack(double s) { for (int l = 0; l < W; ++l) v[l] = s; }  // broadcast
   static Pack load(const double* p) { Pack r; std::memcpy(&r.v, p, sizeof(V)); return r; }
   void store(double* p) const { std::memcpy(p, &v, sizeof(V)); }
+
+  // W indices from memory; base[idx[l]] per lane (hardware gathers where
+  // the instruction set has them: they avoid the store-forwarding stall of
+  // building a vector from W scalar stores; the masked forms with every lane
+  // on, as the plain ones trip GCC 12's -Wmaybe-uninitialized); W int8
+  // converted to doubles.
+  static Index load_index(const std::int32_t* p) { Index r; std::memcpy(&r, p, sizeof(Index)); return r; }
+  static Pack gather(const double* base, const Index& idx) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      return Pack((V)_mm512_mask_i32gather_pd(_mm512_setzero_pd(), (__mmask8)0xFF, (__m256i)idx, base, 8));
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX2__)
+      return Pack((V)_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, (__m128i)idx,
+                                              _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8));
+#endif
+    }
+    Pack r;
+    for (int l = 0; l < W; ++l) r.v[l] = base[idx[l]];
+    return r;
+  }
+  static Index gather(const std::int32_t* base, const Index& idx) {
+    if constexpr (W == 8) {
+#if defined(__AVX2__)
+      return (Index)_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, (__m256i)idx, _mm256_set1_epi32(-1), 4);
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX2__)
+      return (Index)_mm_mask_i32gather_epi32(_mm_setzero_si128(), base, (__m128i)idx, _mm_set1_epi32(-1), 4);
+#endif
+    }
+    Index r;
+    for (int l = 0; l < W; ++l) r[l] = base[idx[l]];
+    return r;
+  }
+  static Pack from_bytes(const std::int8_t* p) {
+    typename ByteVector<W>::type b;
+    std::memcpy(&b, p, sizeof b);
+    return Pack(__builtin_convertvector(b, V));
+  }
 
   Pack& operator+=(const Pack& o) { v += o.v; return *this; }
   Pack& operator-=(const Pack& o) { v -= o.v; return *this; }

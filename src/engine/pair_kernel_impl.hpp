@@ -55,25 +55,140 @@ struct PairParamsLanes {
   T E_star, G_star, mu, A_n, A_t;
 };
 
+// The particles' data of W pairs, as the contact law takes them: b's
+// vectors already turned through the pair's wedge image.
+template <class T>
+struct PairInputs {
+  TVec3<T> xa, xb;
+  T Ra, Rb;
+};
+template <class T>
+struct PairMotion {
+  TVec3<T> va, wa, vb, wb, history;
+  PairParamsLanes<T> pp;
+};
+
+// Plain doubles: pair p.
+inline PairInputs<double> load_inputs(const PairKernelArgs& g, long p) {
+  const int a = g.a[p], b = g.b[p], k = g.image[p];
+  PairInputs<double> in;
+  in.xa = g.x[a];
+  in.xb = g.x[b];
+  if (k != 0) {
+    const RotZ& r = k > 0 ? g.rot_plus : g.rot_minus;
+    in.xb = r(in.xb);
+  }
+  in.Ra = g.radius[a];
+  in.Rb = g.radius[b];
+  return in;
+}
+inline PairMotion<double> load_motion(const PairKernelArgs& g, long p) {
+  const int a = g.a[p], b = g.b[p], k = g.image[p];
+  PairMotion<double> mo;
+  mo.va = g.v[a];
+  mo.wa = g.w[a];
+  mo.vb = g.v[b];
+  mo.wb = g.w[b];
+  if (k != 0) {
+    const RotZ& r = k > 0 ? g.rot_plus : g.rot_minus;
+    mo.vb = r(mo.vb);
+    mo.wb = r(mo.wb);
+  }
+  mo.history = g.history[p];
+  const PairParams& pp = g.table[g.species[a] * g.n_species + g.species[b]];
+  mo.pp = {pp.E_star, pp.G_star, pp.mu, pp.A_n, pp.A_t};
+  return mo;
+}
+
+// Packs: the W pairs whose a, b and image are given, lane by lane. Vectors
+// are read with gathers from the Vec3 arrays (3 doubles per particle).
+template <int W, class T>  // T: Pack<W> (core/simd_pack.hpp)
+struct PackedPairs {
+  using Index = typename T::Index;
+  Index a, b, a3, b3;
+  typename T::Mask straight;  // per lane: image == 0
+  T c, s;                     // per lane: the rotation that meets a (image lanes)
+
+  PackedPairs(const PairKernelArgs& g, const std::int32_t* pa, const std::int32_t* pb, const std::int8_t* pk) {
+    a = T::load_index(pa);
+    b = T::load_index(pb);
+    a3 = a + a + a;
+    b3 = b + b + b;
+    const T k = T::from_bytes(pk), zero(0.0);
+    const auto plus = k > zero;
+    straight = k == zero;
+    c = select(plus, T(g.rot_plus.c), T(g.rot_minus.c));
+    s = select(plus, T(g.rot_plus.s), T(g.rot_minus.s));
+  }
+  TVec3<T> at(const Vec3* base, const Index& i3) const {
+    const double* d = &base[0].x;
+    return {T::gather(d, i3), T::gather(d + 1, i3), T::gather(d + 2, i3)};
+  }
+  // As RotZ::operator() computes it, for image lanes; the rest unchanged.
+  TVec3<T> turned(const TVec3<T>& u) const {
+    const TVec3<T> r{c * u.x - s * u.y, s * u.x + c * u.y, u.z};
+    return {select(straight, u.x, r.x), select(straight, u.y, r.y), u.z};
+  }
+  PairInputs<T> inputs(const PairKernelArgs& g) const {
+    return {at(g.x, a3), turned(at(g.x, b3)), T::gather(g.radius, a), T::gather(g.radius, b)};
+  }
+  // History of pairs q + l, l < m (the last repeated past m: no read past the list).
+  PairMotion<T> motion(const PairKernelArgs& g, long q, int m) const {
+    PairMotion<T> mo;
+    mo.va = at(g.v, a3);
+    mo.wa = at(g.w, a3);
+    mo.vb = turned(at(g.v, b3));
+    mo.wb = turned(at(g.w, b3));
+    Index l3;
+    for (int l = 0; l < W; ++l) l3[l] = 3 * (l < m ? l : m - 1);
+    mo.history = at(g.history + q, l3);
+    static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
+    const double* t = &g.table[0].E_star;
+    if (g.n_species == 1) {
+      mo.pp = {T(t[0]), T(t[1]), T(t[2]), T(t[3]), T(t[4])};
+    } else {
+      const Index sp = T::gather(g.species, a) * g.n_species + T::gather(g.species, b);
+      const Index s5 = sp * 5;
+      mo.pp = {T::gather(t, s5), T::gather(t + 1, s5), T::gather(t + 2, s5), T::gather(t + 3, s5),
+               T::gather(t + 4, s5)};
+    }
+    return mo;
+  }
+};
+
 template <int W, class T>
 void pair_forces(const PairKernelArgs& g, long q0, long q1) {
-  enum { XA = 0, XB = 3, RA = 6, RB = 7, kGeom = 8 };
-  enum { VA = 0, WA = 3, VB = 6, WB = 9, H = 12, E = 15, G = 16, MU = 17, AN = 18, AT = 19, kMotion = 20 };
-  enum { XI = 0, FO = 1, NX = 4, HI = 7, kOut = 10 };
+  enum { XI = 0, FO = 1, NX = 4, HI = 7, RA = 10, RB = 11, kOut = 12 };
   for (long q = q0; q < q1; q += W) {
-    const int m = static_cast<int>(std::min<long>(W, q1 - q));  // active lanes; the rest repeat the last
-    Lanes<W, kGeom> geo;
-    for (int l = 0; l < W; ++l) {
-      const long p = q + std::min(l, m - 1);
-      const int a = g.a[p], b = g.b[p], k = g.image[p];
-      geo.set3(XA, l, g.x[a]);
-      if (k == 0) geo.set3(XB, l, g.x[b]);
-      else geo.set3_rotated(XB, l, k > 0 ? g.rot_plus : g.rot_minus, g.x[b]);
-      geo.v[RA][l] = g.radius[a];
-      geo.v[RB][l] = g.radius[b];
+    const int m = static_cast<int>(std::min<long>(W, q1 - q));  // active lanes
+    PairInputs<T> in;
+    // Packs: the lanes' pairs (past the end: copies of the last one).
+    [[maybe_unused]] std::int32_t ta[W], tb[W];
+    [[maybe_unused]] std::int8_t tk[W];
+    const std::int32_t* pa = g.a + q;
+    const std::int32_t* pb = g.b + q;
+    const std::int8_t* pk = g.image + q;
+    if constexpr (W == 1) {
+      in = load_inputs(g, q);
+    } else {
+      if (m < W) {
+        for (int l = 0; l < W; ++l) {
+          const long p = q + std::min(l, m - 1);
+          ta[l] = g.a[p];
+          tb[l] = g.b[p];
+          tk[l] = g.image[p];
+        }
+        pa = ta;
+        pb = tb;
+        pk = tk;
+      }
     }
-    const T Ra = geo.template get<T>(RA), Rb = geo.template get<T>(RB);
-    const TSeparation<T> sep = separation(geo.template get3<T>(XA), geo.template get3<T>(XB), Ra, Rb);
+    [[maybe_unused]] const auto lanes = [&] {
+      if constexpr (W == 1) return 0;
+      else return PackedPairs<W, T>(g, pa, pb, pk);
+    }();
+    if constexpr (W > 1) in = lanes.inputs(g);
+    const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
     Lanes<W, kOut> out;
     out.put(XI, sep.xi);
     bool any = false;
@@ -92,37 +207,16 @@ void pair_forces(const PairKernelArgs& g, long q0, long q1) {
       }
       continue;
     }
-    Lanes<W, kMotion> mot;
-    for (int l = 0; l < W; ++l) {
-      const long p = q + std::min(l, m - 1);
-      const int a = g.a[p], b = g.b[p], k = g.image[p];
-      mot.set3(VA, l, g.v[a]);
-      mot.set3(WA, l, g.w[a]);
-      if (k == 0) {
-        mot.set3(VB, l, g.v[b]);
-        mot.set3(WB, l, g.w[b]);
-      } else {
-        const RotZ& r = k > 0 ? g.rot_plus : g.rot_minus;
-        mot.set3_rotated(VB, l, r, g.v[b]);
-        mot.set3_rotated(WB, l, r, g.w[b]);
-      }
-      mot.set3(H, l, g.history[p]);
-      const PairParams& pp = g.table[g.species[a] * g.n_species + g.species[b]];
-      mot.v[E][l] = pp.E_star;
-      mot.v[G][l] = pp.G_star;
-      mot.v[MU][l] = pp.mu;
-      mot.v[AN][l] = pp.A_n;
-      mot.v[AT][l] = pp.A_t;
-    }
-    const TContactKinematics<T> kin =
-        sphere_kinematics(sep, mot.template get3<T>(VA), mot.template get3<T>(WA), Ra, mot.template get3<T>(VB),
-                          mot.template get3<T>(WB), Rb);
-    const PairParamsLanes<T> pp{mot.template get<T>(E), mot.template get<T>(G), mot.template get<T>(MU),
-                                mot.template get<T>(AN), mot.template get<T>(AT)};
-    const TContactForce<T> c = contact_force(kin, pp, mot.template get3<T>(H), g.dt);
+    PairMotion<T> mo;
+    if constexpr (W == 1) mo = load_motion(g, q);
+    else mo = lanes.motion(g, q, m);
+    const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, in.Ra, mo.vb, mo.wb, in.Rb);
+    const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
     out.put3(FO, c.force);
     out.put3(NX, cross(kin.n, c.f_t));
     out.put3(HI, c.history);
+    out.put(RA, in.Ra);
+    out.put(RB, in.Rb);
     for (int l = 0; l < m; ++l) {
       const long p = q + l;
       const double xi = out.v[XI][l];
@@ -147,7 +241,7 @@ void pair_forces(const PairKernelArgs& g, long q0, long q1) {
       const int a = g.a[p], b = g.b[p], k = g.image[p];
       Vec3* sf = g.scatter_force;
       Vec3* st = g.scatter_torque;
-      const double ra = -geo.v[RA][l], rb = -geo.v[RB][l];
+      const double ra = -out.v[RA][l], rb = -out.v[RB][l];
       sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
       st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
       const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
