@@ -114,6 +114,9 @@ void Engine::step() {
         p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
         p_.w[i] = {0, 0, glued_omega_};
       }
+      // Used: now the accumulators of the pair loop's scatter (forces_body).
+      p_.f[i] = Vec3{};
+      p_.t[i] = Vec3{};
       const double d2 = norm2(p_.x[i] - x_ref_[i]);
       if (d2 > max_d2) max_d2 = d2;
     }
@@ -363,8 +366,17 @@ void Engine::LoopSplit::update(long total) {
 }
 
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h) {
+  const long n = static_cast<long>(p_.size());
 #pragma omp parallel
-  forces_body(pair_dt, wall_dt, h);
+  {
+    // The scatter's accumulators start at +0 (the drift does this in step()).
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      p_.f[i] = Vec3{};
+      p_.t[i] = Vec3{};
+    }
+    forces_body(pair_dt, wall_dt, h);
+  }
   split_pairs_.update(static_cast<long>(pairs_.size()));
   split_particles_.update(static_cast<long>(p_.size()));
 }
@@ -395,22 +407,23 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   const std::uint8_t* motion = p_.motion.data();
   Vec3* pf = p_.f.data();
   Vec3* pt = p_.t.data();
-  // On one thread the pair loop adds each pair's force and torques straight
-  // into the particles' accumulators (p_.f, p_.t, from +0). Pairs are visited
-  // in the order of q, which is the order of every particle's gather entries,
-  // so the sums are bit-identical to the gather used on several threads.
-  // (Pairs that are apart contribute exact zeros, skipping them changes no
-  // bit: an accumulator that starts at +0 never becomes -0.)
+  // A thread's pair loop adds each pair's force and torques straight into
+  // the accumulators (p_.f, p_.t, +0 on entry) of the particles whose pairs
+  // all lie in its range (all of them on one thread). Pairs are visited in
+  // the order of q, which is the order of every particle's gather entries,
+  // so these sums are bit-identical to the gather that the particles with
+  // pairs in several threads' ranges get. (Pairs that are apart contribute
+  // exact zeros, skipping them changes no bit: an accumulator that starts at
+  // +0 never becomes -0.)
   const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
-  const bool scatter = tn == 1;
-  if (scatter)
-    for (long i = 0; i < n; ++i) { pf[i] = Vec3{}; pt[i] = Vec3{}; }
+  const std::int32_t* first = pairs_.first.data();
+  const std::int32_t* last = pairs_.last.data();
   long q0, q1, p0, p1;
   split_pairs_.range(tid, tn, np, q0, q1);
   split_particles_.range(tid, tn, n, p0, p1);
   double clock0 = tn > 1 ? omp_get_wtime() : 0.0;
   // Pair forces (engine/pair_kernel.hpp): xi for every pair, the contact law
-  // for touching ones; scattered into p_.f, p_.t on one thread.
+  // for touching ones, scattered as above.
   PairKernelArgs args;
   args.a = pa;
   args.b = pb;
@@ -429,11 +442,13 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   args.rot_plus = rot_plus_;
   args.rot_minus = rot_minus_;
   args.dt = pair_dt;
-  if (scatter) {
-    args.scatter_force = pf;
-    args.scatter_torque = pt;
-  }
+  args.scatter_force = pf;
+  args.scatter_torque = pt;
+  args.first = first;
+  args.last = last;
+  args.scatter_all = tn == 1;
   pair_fn_(args, q0, q1);
+  const long* cut = split_pairs_.cut.data();  // the threads' pair ranges
   if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;
   // Every pair is done before any particle gathers.
 #pragma omp barrier
@@ -445,7 +460,10 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   for (long i = p0; i < p1; ++i) {
     const double R = radius[i];
     Vec3 f{}, t{};
-    if (scatter) {
+    // Scattered: its pairs lie in one thread's range (none: an empty gather).
+    bool scattered = first[i] <= last[i];
+    for (int k = 1; k < tn && scattered; ++k) scattered = !(first[i] < cut[k] && last[i] >= cut[k]);
+    if (scattered) {
       f = pf[i];
       t = pt[i];
     } else {
@@ -579,7 +597,7 @@ std::size_t Engine::memory_bytes() const {
   for (const auto& h : wall_force_) b += bytes_of(h);
   b += bytes_of(pairs_.a) + bytes_of(pairs_.b) + bytes_of(pairs_.image) + bytes_of(pairs_.history) +
        bytes_of(pairs_.force) + bytes_of(pairs_.nxf) + bytes_of(pairs_.overlap) + bytes_of(pairs_.offset) +
-       bytes_of(pairs_.entry);
+       bytes_of(pairs_.entry) + bytes_of(pairs_.first) + bytes_of(pairs_.last);
   return b;
 }
 

@@ -38,9 +38,16 @@ struct PairKernelArgs {
   int n_species = 0;
   RotZ rot_plus, rot_minus;  // wedge image +1 / -1
   double dt = 0;             // tangential spring increment
-  // Scatter targets (force, torque per particle; added to) or null.
+  // Scatter targets (force, torque per particle; added to) or null. With
+  // several threads only particles whose pairs all lie in this call's range
+  // [q0, q1) are scattered (first[i] >= q0 and last[i] < q1, arrays of
+  // PairList); the others are gathered later. scatter_all: every particle
+  // (one thread, the range is the whole list).
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
+  const std::int32_t* first = nullptr;
+  const std::int32_t* last = nullptr;
+  bool scatter_all = false;
 };
 
 using PairKernelFn = void (*)(const PairKernelArgs&, long q0, long q1);

@@ -242,16 +242,20 @@ void pair_forces(const PairKernelArgs& g, long q0, long q1) {
       Vec3* sf = g.scatter_force;
       Vec3* st = g.scatter_torque;
       const double ra = -out.v[RA][l], rb = -out.v[RB][l];
-      sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
-      st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
-      const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
-      if (k == 0) {
-        sf[b].x -= fx; sf[b].y -= fy; sf[b].z -= fz;
-        st[b].x += tx; st[b].y += ty; st[b].z += tz;
-      } else {
-        const RotZ& r = k > 0 ? g.rot_minus : g.rot_plus;
-        sf[b].x -= r.c * fx - r.s * fy; sf[b].y -= r.s * fx + r.c * fy; sf[b].z -= fz;
-        st[b].x += r.c * tx - r.s * ty; st[b].y += r.s * tx + r.c * ty; st[b].z += tz;
+      if (g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1)) {
+        sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
+        st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
+      }
+      if (g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1)) {
+        const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
+        if (k == 0) {
+          sf[b].x -= fx; sf[b].y -= fy; sf[b].z -= fz;
+          st[b].x += tx; st[b].y += ty; st[b].z += tz;
+        } else {
+          const RotZ& r = k > 0 ? g.rot_minus : g.rot_plus;
+          sf[b].x -= r.c * fx - r.s * fy; sf[b].y -= r.s * fx + r.c * fy; sf[b].z -= fz;
+          st[b].x += r.c * tx - r.s * ty; st[b].y += r.s * tx + r.c * ty; st[b].z += tz;
+        }
       }
     }
   }

@@ -28,6 +28,11 @@ struct PairList {
   // each coded as 4 * pair + side, side = 0 if i is a, 1 if i is b, 3 if i is b
   // and b meets a through a wedge image (its force must be rotated back)
   std::vector<std::int32_t> offset, entry;
+  // first and last pair of particle i (entries are in pair order); INT32_MAX
+  // and -1 for a particle without pairs. A thread whose pair range holds
+  // all of a particle's pairs adds them into its accumulators directly, in
+  // the gather's order (Engine::forces_body).
+  std::vector<std::int32_t> first, last;
 
   std::size_t size() const { return a.size(); }
   void resize_results() {

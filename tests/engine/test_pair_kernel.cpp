@@ -6,6 +6,8 @@
 // which the contact-law tests check against theory.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cstring>
 
 #include "core/constants.hpp"
@@ -75,6 +77,25 @@ TEST(PairKernel, EveryWidthGivesTheScalarBits) {
 #endif
 }
 
+// Several threads: particles whose pairs lie in one thread's range are
+// scattered by it, the others gathered; both must give the one-thread bits,
+// for cuts anywhere (3 and 5 threads put them in other places than 2).
+TEST(PairKernel, ThreadCountsGiveTheSameBits) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Engine ref = dense_wedge(PairKernel::Auto);
+  ref.run(3000);
+  for (int threads : {2, 3, 5}) {
+    omp_set_num_threads(threads);
+    Engine e = dense_wedge(PairKernel::Auto);
+    e.run(3000);
+    EXPECT_EQ(e.digest(), ref.digest()) << threads << " threads";
+    EXPECT_TRUE(same_bits(e.particles().f, ref.particles().f)) << threads << " threads";
+    EXPECT_TRUE(same_bits(e.particles().t, ref.particles().t)) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(PairKernel, AutoPicksASupportedWidth) {
   const PairKernel k = resolve_pair_kernel(PairKernel::Auto);
   EXPECT_NE(k, PairKernel::Auto);
@@ -93,7 +114,9 @@ TEST(PairKernel, NamesParseAndBadNamesAreRejected) {
     EXPECT_NE(std::string(e.what()).find("avx512"), std::string::npos) << e.what();
   }
   for (PairKernel k : {PairKernel::AVX2, PairKernel::AVX512})
-    if (!pair_kernel_supported(k)) EXPECT_THROW(pair_kernel_function(k), std::invalid_argument);
+    if (!pair_kernel_supported(k)) {
+      EXPECT_THROW(pair_kernel_function(k), std::invalid_argument);
+    }
 }
 
 }  // namespace
