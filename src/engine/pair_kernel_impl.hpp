@@ -109,12 +109,11 @@ struct PackedPairs {
   typename T::Mask straight;  // per lane: image == 0
   T c, s;                     // per lane: the rotation that meets a (image lanes)
 
-  PackedPairs(const PairKernelArgs& g, const std::int32_t* pa, const std::int32_t* pb, const std::int8_t* pk) {
-    a = T::load_index(pa);
-    b = T::load_index(pb);
+  // a, b: the lanes' particles; k: their images (-1, 0, +1) as doubles.
+  PackedPairs(const PairKernelArgs& g, const Index& pa, const Index& pb, const T& k) : a(pa), b(pb) {
     a3 = a + a + a;
     b3 = b + b + b;
-    const T k = T::from_bytes(pk), zero(0.0);
+    const T zero(0.0);
     const auto plus = k > zero;
     straight = k == zero;
     c = select(plus, T(g.rot_plus.c), T(g.rot_minus.c));
@@ -132,16 +131,14 @@ struct PackedPairs {
   PairInputs<T> inputs(const PairKernelArgs& g) const {
     return {at(g.x, a3), turned(at(g.x, b3)), T::gather(g.radius, a), T::gather(g.radius, b)};
   }
-  // History of pairs q + l, l < m (the last repeated past m: no read past the list).
-  PairMotion<T> motion(const PairKernelArgs& g, long q, int m) const {
+  // q: the lanes' pairs (for the history).
+  PairMotion<T> motion(const PairKernelArgs& g, const Index& q) const {
     PairMotion<T> mo;
     mo.va = at(g.v, a3);
     mo.wa = at(g.w, a3);
     mo.vb = turned(at(g.v, b3));
     mo.wb = turned(at(g.w, b3));
-    Index l3;
-    for (int l = 0; l < W; ++l) l3[l] = 3 * (l < m ? l : m - 1);
-    mo.history = at(g.history + q, l3);
+    mo.history = at(g.history, q + q + q);
     static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
     const double* t = &g.table[0].E_star;
     if (g.n_species == 1) {
@@ -156,24 +153,91 @@ struct PackedPairs {
   }
 };
 
-template <int W, class T>
-void pair_forces(const PairKernelArgs& g, long q0, long q1) {
-  enum { XI = 0, FO = 1, NX = 4, HI = 7, RA = 10, RB = 11, kOut = 12 };
-  for (long q = q0; q < q1; q += W) {
-    const int m = static_cast<int>(std::min<long>(W, q1 - q));  // active lanes
-    PairInputs<T> in;
-    // Packs: the lanes' pairs (past the end: copies of the last one).
-    [[maybe_unused]] std::int32_t ta[W], tb[W];
-    [[maybe_unused]] std::int8_t tk[W];
-    const std::int32_t* pa = g.a + q;
-    const std::int32_t* pb = g.b + q;
-    const std::int8_t* pk = g.image + q;
-    if constexpr (W == 1) {
-      in = load_inputs(g, q);
+// Where a pair's results go: apart (xi, and zeros where the pair touched at
+// the last evaluation, see the invariant in PairList), or touching (the
+// contact law's results, and the scatter).
+inline void store_apart(const PairKernelArgs& g, long p, double xi) {
+  if (g.overlap[p] >= 0) {
+    g.force[p] = {};
+    g.nxf[p] = {};
+    g.history[p] = {};
+  }
+  g.overlap[p] = xi;
+}
+// f: force on a; nx: n x f_t; h: new history; ra, rb: the radii.
+inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, double xi, double fx, double fy,
+                           double fz, double nx, double ny, double nz, double hx, double hy, double hz, double Ra,
+                           double Rb) {
+  g.overlap[p] = xi;
+  g.force[p] = {fx, fy, fz};
+  g.nxf[p] = {nx, ny, nz};
+  g.history[p] = {hx, hy, hz};
+  if (g.scatter_force == nullptr) return;
+  // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
+  // back into its own frame when it meets a through a wedge image.
+  const int a = g.a[p], b = g.b[p], k = g.image[p];
+  Vec3* sf = g.scatter_force;
+  Vec3* st = g.scatter_torque;
+  const double ra = -Ra, rb = -Rb;
+  if (g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1)) {
+    sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
+    st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
+  }
+  if (g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1)) {
+    const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
+    if (k == 0) {
+      sf[b].x -= fx; sf[b].y -= fy; sf[b].z -= fz;
+      st[b].x += tx; st[b].y += ty; st[b].z += tz;
     } else {
+      const RotZ& r = k > 0 ? g.rot_minus : g.rot_plus;
+      sf[b].x -= r.c * fx - r.s * fy; sf[b].y -= r.s * fx + r.c * fy; sf[b].z -= fz;
+      st[b].x += r.c * tx - r.s * ty; st[b].y += r.s * tx + r.c * ty; st[b].z += tz;
+    }
+  }
+}
+
+// One pair at a time, on doubles.
+inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
+  for (long q = q0; q < q1; ++q) {
+    const PairInputs<double> in = load_inputs(g, q);
+    const TSeparation<double> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
+    if (!(sep.xi > 0)) {
+      store_apart(g, q, sep.xi);
+      continue;
+    }
+    const PairMotion<double> mo = load_motion(g, q);
+    const ContactKinematics kin = sphere_kinematics(sep, mo.va, mo.wa, in.Ra, mo.vb, mo.wb, in.Rb);
+    const ContactForce c = contact_force(kin, mo.pp, mo.history, g.dt);
+    const Vec3 nxf = cross(kin.n, c.f_t);
+    store_touching(g, q0, q1, q, sep.xi, c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z, c.history.x,
+                   c.history.y, c.history.z, in.Ra, in.Rb);
+  }
+}
+
+// W pairs at a time, in blocks: first the separation of every pair of the
+// block (apart ones are done then), then the contact law on the touching
+// pairs only, packed W at a time, in pair order.
+template <int W, class T>
+void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
+  using Index = typename T::Index;
+  constexpr int B = 16 * W;  // pairs per block
+  enum { DX = 0, DY, DZ, DIST, XI, RA, RB, IMG, kSep };
+  enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
+  Lanes<B, kSep> blk;                     // separations of the block, by pair
+  alignas(64) std::int32_t touching[B + W];  // block positions of touching pairs
+  Lanes<W, kOut> out;
+  for (long qb = q0; qb < q1; qb += B) {
+    const int nb = static_cast<int>(std::min<long>(B, q1 - qb));
+    for (int j = 0; j < nb; j += W) {
+      const int m = std::min(W, nb - j);  // lanes past m repeat the last pair
+      std::int32_t ta[W], tb[W];
+      std::int8_t tk[W];
+      const std::int32_t* pa = g.a + qb + j;
+      const std::int32_t* pb = g.b + qb + j;
+      const std::int8_t* pk = g.image + qb + j;
       if (m < W) {
         for (int l = 0; l < W; ++l) {
-          const long p = q + std::min(l, m - 1);
+          const long p = qb + j + std::min(l, m - 1);
           ta[l] = g.a[p];
           tb[l] = g.b[p];
           tk[l] = g.image[p];
@@ -182,83 +246,57 @@ void pair_forces(const PairKernelArgs& g, long q0, long q1) {
         pb = tb;
         pk = tk;
       }
+      const T k = T::from_bytes(pk);
+      const PackedPairs<W, T> lanes(g, T::load_index(pa), T::load_index(pb), k);
+      const PairInputs<T> in = lanes.inputs(g);
+      const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
+      sep.d.x.store(blk.v[DX] + j);
+      sep.d.y.store(blk.v[DY] + j);
+      sep.d.z.store(blk.v[DZ] + j);
+      sep.dist.store(blk.v[DIST] + j);
+      sep.xi.store(blk.v[XI] + j);
+      in.Ra.store(blk.v[RA] + j);
+      in.Rb.store(blk.v[RB] + j);
+      k.store(blk.v[IMG] + j);
     }
-    [[maybe_unused]] const auto lanes = [&] {
-      if constexpr (W == 1) return 0;
-      else return PackedPairs<W, T>(g, pa, pb, pk);
-    }();
-    if constexpr (W > 1) in = lanes.inputs(g);
-    const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
-    Lanes<W, kOut> out;
-    out.put(XI, sep.xi);
-    bool any = false;
-    for (int l = 0; l < m; ++l) any |= out.v[XI][l] > 0;
-    if (!any) {
-      // Apart: xi, and zeros where the pair touched at the last evaluation
-      // (see the invariant in PairList).
+    int nt = 0;
+    for (int j = 0; j < nb; ++j) {
+      const double xi = blk.v[XI][j];
+      if (xi > 0) touching[nt++] = j;
+      else store_apart(g, qb + j, xi);
+    }
+    if (nt == 0) continue;
+    for (int l = 0; l < W; ++l) touching[nt + l] = touching[nt - 1];
+    for (int t = 0; t < nt; t += W) {
+      const int m = std::min(W, nt - t);
+      const Index j = T::load_index(touching + t);
+      const Index q = j + static_cast<std::int32_t>(qb);
+      const PackedPairs<W, T> lanes(g, T::gather(g.a, q), T::gather(g.b, q), T::gather(blk.v[IMG], j));
+      TSeparation<T> sep;
+      sep.d = {T::gather(blk.v[DX], j), T::gather(blk.v[DY], j), T::gather(blk.v[DZ], j)};
+      sep.dist = T::gather(blk.v[DIST], j);
+      sep.xi = T::gather(blk.v[XI], j);
+      const T Ra = T::gather(blk.v[RA], j), Rb = T::gather(blk.v[RB], j);
+      const PairMotion<T> mo = lanes.motion(g, q);
+      const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
+      const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
+      out.put3(FO, c.force);
+      out.put3(NX, cross(kin.n, c.f_t));
+      out.put3(HI, c.history);
       for (int l = 0; l < m; ++l) {
-        const long p = q + l;
-        if (g.overlap[p] >= 0) {
-          g.force[p] = {};
-          g.nxf[p] = {};
-          g.history[p] = {};
-        }
-        g.overlap[p] = out.v[XI][l];
-      }
-      continue;
-    }
-    PairMotion<T> mo;
-    if constexpr (W == 1) mo = load_motion(g, q);
-    else mo = lanes.motion(g, q, m);
-    const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, in.Ra, mo.vb, mo.wb, in.Rb);
-    const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
-    out.put3(FO, c.force);
-    out.put3(NX, cross(kin.n, c.f_t));
-    out.put3(HI, c.history);
-    out.put(RA, in.Ra);
-    out.put(RB, in.Rb);
-    for (int l = 0; l < m; ++l) {
-      const long p = q + l;
-      const double xi = out.v[XI][l];
-      if (!(xi > 0)) {
-        if (g.overlap[p] >= 0) {
-          g.force[p] = {};
-          g.nxf[p] = {};
-          g.history[p] = {};
-        }
-        g.overlap[p] = xi;
-        continue;
-      }
-      const double fx = out.v[FO][l], fy = out.v[FO + 1][l], fz = out.v[FO + 2][l];
-      const double nx = out.v[NX][l], ny = out.v[NX + 1][l], nz = out.v[NX + 2][l];
-      g.overlap[p] = xi;
-      g.force[p] = {fx, fy, fz};
-      g.nxf[p] = {nx, ny, nz};
-      g.history[p] = {out.v[HI][l], out.v[HI + 1][l], out.v[HI + 2][l]};
-      if (g.scatter_force == nullptr) continue;
-      // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
-      // back into its own frame when it meets a through a wedge image.
-      const int a = g.a[p], b = g.b[p], k = g.image[p];
-      Vec3* sf = g.scatter_force;
-      Vec3* st = g.scatter_torque;
-      const double ra = -out.v[RA][l], rb = -out.v[RB][l];
-      if (g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1)) {
-        sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
-        st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
-      }
-      if (g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1)) {
-        const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
-        if (k == 0) {
-          sf[b].x -= fx; sf[b].y -= fy; sf[b].z -= fz;
-          st[b].x += tx; st[b].y += ty; st[b].z += tz;
-        } else {
-          const RotZ& r = k > 0 ? g.rot_minus : g.rot_plus;
-          sf[b].x -= r.c * fx - r.s * fy; sf[b].y -= r.s * fx + r.c * fy; sf[b].z -= fz;
-          st[b].x += r.c * tx - r.s * ty; st[b].y += r.s * tx + r.c * ty; st[b].z += tz;
-        }
+        const int jl = touching[t + l];
+        store_touching(g, q0, q1, qb + jl, blk.v[XI][jl], out.v[FO][l], out.v[FO + 1][l], out.v[FO + 2][l],
+                       out.v[NX][l], out.v[NX + 1][l], out.v[NX + 2][l], out.v[HI][l], out.v[HI + 1][l],
+                       out.v[HI + 2][l], blk.v[RA][jl], blk.v[RB][jl]);
       }
     }
   }
+}
+
+template <int W, class T>
+void pair_forces(const PairKernelArgs& g, long q0, long q1) {
+  if constexpr (W == 1) pair_forces_scalar(g, q0, q1);
+  else pair_forces_packed<W, T>(g, q0, q1);
 }
 
 }  // namespace pair_kernel_detail
