@@ -160,6 +160,24 @@ for w in $WORKLOADS; do
       SZN=$n
       record "$w" shearzone "$t" "$rep" "$rate" "$n" "dt=$dt" "$out"
     done
+    # The machine's own 2-core ceiling: two independent 1-thread runs at
+    # once (no shared data, no synchronisation); their summed rate is what
+    # perfect 2-thread scaling could reach here (on a VM whose two vCPUs
+    # share a physical core or memory path, well below 2x).
+    echo "compare.sh: $w: two 1-thread shearzone runs at once, repeat $rep" >&2
+    pa="$L/shearzone-$w-pair-a-r$rep.json"; pb="$L/shearzone-$w-pair-b-r$rep.json"
+    OMP_NUM_THREADS=1 "$SZ" bench "$cfg" --steps "$STEPS" --threads 1 --json --state "$WORK/$w.h5" \
+      > "$pa" 2> "${pa%.json}.stderr" &
+    pid=$!
+    rc=0
+    OMP_NUM_THREADS=1 "$SZ" bench "$cfg" --steps "$STEPS" --threads 1 --json --state "$WORK/$w.h5" \
+      > "$pb" 2> "${pb%.json}.stderr" || rc=$?
+    wait "$pid" || rc=$?
+    [ $rc -eq 0 ] || die "$w: the paired 1-thread runs failed (exit $rc); see $pa, $pb"
+    ra=$(sz_rate "$pa" "$STEPS" 1) || die "$w: cannot read $pa"
+    rb=$(sz_rate "$pb" "$STEPS" 1) || die "$w: cannot read $pb"
+    sum=$(python3 -c "import sys; print('%.6g' % (float(sys.argv[1]) + float(sys.argv[2])))" "${ra%% *}" "${rb%% *}")
+    record "$w" szpair 2 "$rep" "$sum" "$SZN" "a=${ra%% *},b=${rb%% *}" "$pa"
   done
 
   [ "$SKIP_PEERS" = 1 ] && continue
@@ -192,6 +210,10 @@ LOAD1=$(cut -d' ' -f1-3 /proc/loadavg)
 
 # ---- versions, machine, table --------------------------------------------
 SZV="$("$SZ" --version 2>/dev/null | head -n1 || true) ($(git rev-parse --short HEAD 2>/dev/null || echo '?')$(git diff --quiet 2>/dev/null || echo '+dirty'))"
+SZK=$(python3 -c 'import json,sys
+t=open(sys.argv[1]).read(); print(json.JSONDecoder().raw_decode(t[t.find("{"):])[0].get("kernel","?"))' \
+  "$(ls "$WORK"/logs/shearzone-*-t1-r1.json | head -n1)" 2>/dev/null || echo '?')
+SZV="$SZV, pair kernel $SZK"
 LMPV="-"; LIGV="-"; MPIV="-"
 if [ "$SKIP_PEERS" != 1 ]; then
   LMPV=$(grep -h -m1 -o 'LAMMPS ([^)]*)' "$WORK"/logs/lammps-*-np1-r1.log | head -n1 || true)
@@ -211,7 +233,7 @@ runs = {}
 for w, code, units, rep, rate, n, extra, log in rows:
     runs.setdefault(w, {}).setdefault("%s%s" % (code, units), []).append(
         {"repeat": int(rep), "particle_steps_per_second": float(rate), "particles": int(n), "info": extra, "log": log})
-cols = ["shearzone1", "shearzone2", "lammps1", "lammps2", "liggghts1", "liggghts2"]
+cols = ["shearzone1", "shearzone2", "szpair2", "lammps1", "lammps2", "liggghts1", "liggghts2"]
 best = {w: {c: max((r["particle_steps_per_second"] for r in runs[w].get(c, [])), default=None) for c in cols}
         for w in runs}
 
@@ -226,16 +248,17 @@ out = []
 out.append("### shearzone vs LAMMPS vs LIGGGHTS: particle-steps per second (best of %s, %s shear steps)" % (E["REPEAT"], E["STEPS"]))
 out.append("")
 out.append("| workload | particles | shearzone 1 thr | shearzone 2 thr | LAMMPS 1 | LAMMPS 2 | LIGGGHTS 1 | LIGGGHTS 2 "
-           "| sz1/LAMMPS1 | sz2/LAMMPS2 | sz1/LIGGGHTS1 | sz2/LIGGGHTS2 | sz2/sz1 |")
-out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+           "| sz1/LAMMPS1 | sz2/LAMMPS2 | sz1/LIGGGHTS1 | sz2/LIGGGHTS2 | sz2/sz1 | ceiling/sz1 |")
+out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for w in workloads:
     b = best[w]
     n = runs[w]["shearzone1"][0]["particles"]
-    out.append("| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+    out.append("| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
         w, n, fmt(b["shearzone1"]), fmt(b["shearzone2"]), fmt(b["lammps1"]), fmt(b["lammps2"]),
         fmt(b["liggghts1"]), fmt(b["liggghts2"]), ratio(b["shearzone1"], b["lammps1"]),
         ratio(b["shearzone2"], b["lammps2"]), ratio(b["shearzone1"], b["liggghts1"]),
-        ratio(b["shearzone2"], b["liggghts2"]), ratio(b["shearzone2"], b["shearzone1"])))
+        ratio(b["shearzone2"], b["liggghts2"]), ratio(b["shearzone2"], b["shearzone1"]),
+        ratio(b["szpair2"], b["shearzone1"])))
 out.append("")
 out.append("Issue #6 reference (another machine): hard LAMMPS 3.2 M / 5.7 M, LIGGGHTS 2.8 M / 4.6 M; "
            "soft LAMMPS 2.7 M / 4.8 M, LIGGGHTS 2.3 M / 3.4 M (1 / 2 procs).")
@@ -244,6 +267,8 @@ out.append("- machine: %s, %s cores (nproc); load average %s at the start, %s at
            % (E["CPU"] or "?", E["NPROC"], E["LOAD0"], E["LOAD1"]))
 out.append("- shearzone: %s; LAMMPS: %s (bench/lammps/anchor.in); LIGGGHTS: %s (bench/liggghts/anchor.in); MPI: %s"
            % (E["SZV"], E["LMPV"] or "?", E["LIGV"] or "?", E["MPIV"] or "?"))
+out.append("- ceiling/sz1: two independent 1-thread shearzone runs at once, their summed rate over one run alone "
+           "(best of %s): what perfect 2-thread scaling could reach on this machine" % E["REPEAT"])
 out.append("- peers: particle-steps/s = atoms x steps / \"Loop time\"; 2 = mpirun -np 2. shearzone: `shearzone bench --json`, "
            "2 = 2 OpenMP threads. Same bed (shearzone's settled state), same dt and skin.")
 try:
