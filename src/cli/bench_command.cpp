@@ -188,9 +188,10 @@ int run_bench(const BenchOptions& o) {
       {"particle_steps_per_cpu_second", cpu > 0 ? static_cast<double>(n) * o.steps / cpu : 0.0},
       {"seconds_per_step",
        {{"total", s_step}, {"neighbour_search", s_neigh}, {"contacts", s_pairs}, {"walls", s_walls},
-        {"integration", s_integ}, {"other", s_other},
-        // the engine's own clocks (PhaseTimes), before walls are split off
-        {"engine_drift", ph.drift * per}, {"engine_particles", ph.particles * per}}},
+        {"integration", s_integ}, {"other", s_other}}},
+      // the engine's own clocks (PhaseTimes) of the two particle loops, walls
+      // included: "integration" + "walls" split differently
+      {"engine_seconds_per_step", {{"drift", ph.drift * per}, {"particles", ph.particles * per}}},
       {"neighbours_per_particle", n > 0 ? 2.0 * pc.listed / n : 0.0},
       {"contacts_per_particle", n > 0 ? 2.0 * pc.touching / n : 0.0},
       {"wall_contacts", st.contacts - pc.touching},

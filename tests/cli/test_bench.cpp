@@ -2,6 +2,7 @@
 // LAMMPS export, on the tiny test cell.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -92,6 +93,35 @@ TEST(BenchCommand, WritesTheFullCellForLammps) {
   const std::string params = read_file(data + ".params");
   EXPECT_NE(params.find("variable dt equal"), std::string::npos);
   EXPECT_NE(params.find("variable Rs equal 0.02"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// --kernel and SHZ_PAIR_KERNEL choose the pair loop's SIMD width: any choice
+// gives the same trajectory (engine/pair_kernel.hpp); bad names stop the
+// command with exit 2 and a message naming the value.
+TEST(BenchCommand, KernelChoiceKeepsTheDigestAndBadNamesFail) {
+  const std::string dir = fresh_dir("bench_kernel");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  const nlohmann::json a = bench_json("--steps 150 --threads 1 --kernel scalar --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(a["kernel"].get<std::string>(), "scalar");
+  const nlohmann::json b = bench_json("--steps 150 --threads 2 --kernel auto --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_NE(b["kernel"].get<std::string>(), "auto");  // resolved to a width
+  EXPECT_EQ(b["digest"].get<std::string>(), a["digest"].get<std::string>());
+
+  const CmdResult bad = run_cli("bench " + tiny_config() + " --steps 10 --kernel avx1024 --state " + state);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("avx1024"), std::string::npos) << bad.out;
+  setenv("SHZ_PAIR_KERNEL", "bogus", 1);
+  const CmdResult env = run_cli("bench " + tiny_config() + " --steps 10 --state " + state);
+  unsetenv("SHZ_PAIR_KERNEL");
+  EXPECT_EQ(env.code, 2);
+  EXPECT_NE(env.out.find("SHZ_PAIR_KERNEL"), std::string::npos) << env.out;
+  EXPECT_NE(env.out.find("bogus"), std::string::npos) << env.out;
+  EXPECT_TRUE(fs::exists(state));  // nothing lost
   fs::remove_all(dir);
 }
 
