@@ -105,12 +105,10 @@ int run_bench(const BenchOptions& o) {
   Model m = build_model(c);  // bad input fails here, before anything runs or is written
   if (!o.kernel.empty()) {
     try {
-      m.pair_kernel = parse_pair_kernel(o.kernel);
+      m.pair_kernel = parse_supported_pair_kernel(o.kernel);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--kernel: ") + e.what());
     }
-    if (!pair_kernel_supported(m.pair_kernel))
-      throw std::invalid_argument("--kernel " + o.kernel + ": not supported by this CPU or build (use auto)");
   }
   if (!o.lammps.empty() && fs::is_directory(o.lammps))
     throw std::invalid_argument("--write-lammps " + o.lammps + " is a directory");

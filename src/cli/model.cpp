@@ -33,13 +33,10 @@ Model build_model(const SimConfig& c) {
   if (c.cell.omega == 0) throw std::invalid_argument("cell.omega = 0: the disk must turn to shear the sample");
   if (const char* k = std::getenv("SHZ_PAIR_KERNEL"); k != nullptr && *k != '\0') {
     try {
-      m.pair_kernel = parse_pair_kernel(k);
+      m.pair_kernel = parse_supported_pair_kernel(k);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("environment variable SHZ_PAIR_KERNEL: ") + e.what());
     }
-    if (!pair_kernel_supported(m.pair_kernel))
-      throw std::invalid_argument(std::string("environment variable SHZ_PAIR_KERNEL=") + k +
-                                  ": not supported by this CPU or build (use auto)");
   }
   return m;
 }

@@ -100,4 +100,11 @@ PairKernel parse_pair_kernel(const std::string& name) {
   throw std::invalid_argument("unknown pair kernel '" + name + "' (choices: auto, scalar, sse2, avx2, avx512)");
 }
 
+PairKernel parse_supported_pair_kernel(const std::string& name) {
+  const PairKernel k = parse_pair_kernel(name);
+  if (!pair_kernel_supported(k))
+    throw std::invalid_argument("pair kernel '" + name + "' is not supported by this CPU or build (use auto)");
+  return k;
+}
+
 }  // namespace shz

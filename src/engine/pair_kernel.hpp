@@ -62,6 +62,9 @@ const char* pair_kernel_name(PairKernel k);
 // "auto", "scalar", "sse2", "avx2", "avx512"; throws std::invalid_argument
 // naming the value and the choices otherwise.
 PairKernel parse_pair_kernel(const std::string& name);
+// parse_pair_kernel, and also rejects (std::invalid_argument, naming the
+// value) a kernel that pair_kernel_supported says this CPU cannot run.
+PairKernel parse_supported_pair_kernel(const std::string& name);
 
 // One instantiation per width, each in its own translation unit compiled for
 // its instruction set (pair_kernel_*.cpp).

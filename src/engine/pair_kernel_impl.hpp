@@ -1,20 +1,21 @@
 #pragma once
-// The pair loop for W pairs at a time (engine/pair_kernel.hpp). Included by
-// the pair_kernel_*.cpp files only, each compiled for its instruction set.
+// The pair loop (engine/pair_kernel.hpp). Included by the pair_kernel*.cpp
+// files only, each compiled for its instruction set.
 //
-// Per group of W consecutive pairs: the particles' data are copied lane by
-// lane into small arrays (wedge images rotated on the way, exactly as the
-// scalar code rotates them), loaded as packs, and the separation computed;
-// a group with no touching pair stops there. Otherwise the contact law runs
-// on all W lanes and the results are written back lane by lane, in pair
-// order, so that scattered sums are added in the same order for every W.
+// Doubles (W = 1): one pair at a time, apart pairs skipped after the
+// separation. Packs (W > 1): blocks of 16 W pairs; first the separation of
+// every pair of the block, W at a time, with the particles' data loaded by
+// gathers (wedge images turned per lane exactly as the scalar code turns
+// them), apart pairs finished there; then the contact law on the block's
+// touching pairs, packed W at a time. Results are written back lane by
+// lane, in pair order, so that scattered sums are added in the same order
+// for every W.
 //
 // Double arithmetic outside the packs is written out by component so that
 // these translation units emit no out-of-line copies of shared inline
 // functions compiled for a wider instruction set than the rest of the
 // program (the linker could pick such a copy for every caller).
 #include <algorithm>
-#include <type_traits>
 
 #include "contact/contact_law.hpp"
 #include "engine/pair_kernel.hpp"
@@ -22,32 +23,11 @@
 namespace shz {
 namespace pair_kernel_detail {
 
-template <class T>
-inline T load_lanes(const double* p) {
-  if constexpr (std::is_same_v<T, double>) return *p;
-  else return T::load(p);
-}
-template <class T>
-inline void store_lanes(const T& v, double* p) {
-  if constexpr (std::is_same_v<T, double>) *p = v;
-  else v.store(p);
-}
-
-// W values per field, lane l of field f at [f][l].
+// W values per field, lane l of field f at [f][l] (packs only).
 template <int W, int F>
 struct Lanes {
   alignas(64) double v[F][W];
-  template <class T> T get(int f) const { return load_lanes<T>(v[f]); }
-  template <class T> TVec3<T> get3(int f) const { return {get<T>(f), get<T>(f + 1), get<T>(f + 2)}; }
-  template <class T> void put(int f, const T& x) { store_lanes(x, v[f]); }
-  template <class T> void put3(int f, const TVec3<T>& x) { put(f, x.x); put(f + 1, x.y); put(f + 2, x.z); }
-  void set3(int f, int l, const Vec3& x) { v[f][l] = x.x; v[f + 1][l] = x.y; v[f + 2][l] = x.z; }
-  // x turned by r (r.c, r.s), as RotZ::operator() computes it
-  void set3_rotated(int f, int l, const RotZ& r, const Vec3& x) {
-    v[f][l] = r.c * x.x - r.s * x.y;
-    v[f + 1][l] = r.s * x.x + r.c * x.y;
-    v[f + 2][l] = x.z;
-  }
+  template <class T> void put3(int f, const TVec3<T>& x) { x.x.store(v[f]); x.y.store(v[f + 1]); x.z.store(v[f + 2]); }
 };
 
 template <class T>

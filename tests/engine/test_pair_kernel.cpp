@@ -113,10 +113,15 @@ TEST(PairKernel, NamesParseAndBadNamesAreRejected) {
     EXPECT_NE(std::string(e.what()).find("avx1024"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("avx512"), std::string::npos) << e.what();
   }
-  for (PairKernel k : {PairKernel::AVX2, PairKernel::AVX512})
+  for (PairKernel k : {PairKernel::AVX2, PairKernel::AVX512}) {
     if (!pair_kernel_supported(k)) {
       EXPECT_THROW(pair_kernel_function(k), std::invalid_argument);
+      EXPECT_THROW(parse_supported_pair_kernel(pair_kernel_name(k)), std::invalid_argument);
+    } else {
+      EXPECT_EQ(parse_supported_pair_kernel(pair_kernel_name(k)), k);
     }
+  }
+  EXPECT_THROW(parse_supported_pair_kernel("avx1024"), std::invalid_argument);
 }
 
 }  // namespace
