@@ -10,6 +10,7 @@
 #include "contact/contact_law.hpp"
 #include "core/hash.hpp"
 #include "engine/cell_grid.hpp"
+#include "engine/locality_order.hpp"
 
 namespace shz {
 
@@ -23,7 +24,10 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
 
 struct RebuildScratch {
   std::vector<std::int8_t> wrap, img;                // per particle; per image
-  std::vector<std::pair<std::uint64_t, Vec3>> old;   // histories by pair key
+  // Histories of the touching pairs, by particle a (index after this rebuild's
+  // re-sort): pairs of a are old_b / old_h[old_start[a] .. old_start[a + 1]).
+  std::vector<std::int32_t> old_a, old_b, old_start;
+  std::vector<Vec3> old_h;
   std::vector<std::int32_t> start, order, items, src, cell, fill;
   std::vector<Vec3> img_x;                           // periodic images near the wedge faces
   std::vector<std::vector<std::int32_t>> buf_a, buf_b;  // candidate pairs per thread
@@ -168,15 +172,17 @@ void Engine::rebuild() {
       s.wrap[i] = static_cast<std::int8_t>(k);
     }
   }
-  // 2. Keep the histories of touching pairs, keyed by persistent ids.
-  s.old.reserve(pairs_.size());
+  // 2. Keep the histories of touching pairs, by particle. A pair's a is the
+  // one with the smaller persistent id in the old list and in the new, so a
+  // history moves to the new pair with the same (a, b), whatever the images.
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     if (pairs_.history[q] == Vec3{}) continue;
     const int a = pairs_.a[q];
     const RotZ r = wedge_.rotation(s.wrap[a]);
-    s.old.emplace_back(pair_key(p_.id[a], p_.id[pairs_.b[q]]), r(pairs_.history[q]));
+    s.old_a.push_back(a);
+    s.old_b.push_back(pairs_.b[q]);
+    s.old_h.push_back(r(pairs_.history[q]));
   }
-  std::sort(s.old.begin(), s.old.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
 
   double r_max = 0;
   for (double R : p_.radius) r_max = std::max(r_max, R);
@@ -185,9 +191,30 @@ void Engine::rebuild() {
   // 3. Re-sort particles by cell now and then, for memory locality.
   s.img_x.clear();
   if (rebuilds_ % std::max(1, cfg_.sort_every) == 0) {
-    const CellGrid g = CellGrid::around(p_.x, cut_cell);
-    g.bin(p_.x, s.img_x, s.start, s.order, s.cell, s.fill);
+    locality_order(p_.x, CellGrid::around(p_.x, cut_cell), s.order);
     p_.permute(s.order);
+    // The kept histories follow their particles to the new indices.
+    s.cell.resize(n);
+    for (std::size_t k = 0; k < n; ++k) s.cell[s.order[k]] = static_cast<std::int32_t>(k);
+    for (auto& a : s.old_a) a = s.cell[a];
+    for (auto& b : s.old_b) b = s.cell[b];
+  }
+  // Counting sort of the kept histories by a (stable: pair order within a).
+  {
+    const std::size_t m = s.old_a.size();
+    s.old_start.assign(n + 1, 0);
+    for (std::int32_t a : s.old_a) ++s.old_start[a + 1];
+    for (std::size_t i = 0; i < n; ++i) s.old_start[i + 1] += s.old_start[i];
+    s.fill.assign(s.old_start.begin(), s.old_start.end() - 1);
+    std::vector<std::int32_t> bs(m);
+    std::vector<Vec3> hs(m);
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::int32_t slot = s.fill[s.old_a[e]]++;
+      bs[slot] = s.old_b[e];
+      hs[slot] = s.old_h[e];
+    }
+    s.old_b.swap(bs);
+    s.old_h.swap(hs);
   }
 
   // 4. Periodic images of particles near the wedge faces; item k of the grid
@@ -297,12 +324,17 @@ void Engine::rebuild() {
   }
   // 6. Carry histories over.
   np.history.assign(np.a.size(), Vec3{});
-  if (!s.old.empty()) {
+  if (!s.old_b.empty()) {
+    const std::int32_t* os = s.old_start.data();
+    const std::int32_t* ob = s.old_b.data();
     for (std::size_t q = 0; q < np.a.size(); ++q) {
-      const std::uint64_t key = pair_key(p_.id[np.a[q]], p_.id[np.b[q]]);
-      auto it = std::lower_bound(s.old.begin(), s.old.end(), key,
-                                 [](const auto& u, std::uint64_t k) { return u.first < k; });
-      if (it != s.old.end() && it->first == key) np.history[q] = it->second;
+      const std::int32_t a = np.a[q], b = np.b[q];
+      for (std::int32_t e = os[a]; e < os[a + 1]; ++e) {
+        if (ob[e] == b) {
+          np.history[q] = s.old_h[e];
+          break;
+        }
+      }
     }
   }
   np.resize_results();

@@ -101,5 +101,54 @@ TEST(ContactHistory, ErasedWhenContactOpens) {
   for (std::size_t t = 0; t < e.pairs().size(); ++t) EXPECT_EQ(e.pairs().history[t], Vec3{});
 }
 
+
+// Many isolated touching pairs flying fast in all directions, so that the
+// cell order changes between rebuilds: an engine that re-sorts its particles
+// at every rebuild must carry every history to the pair's new indices. Each
+// particle has one contact, so its force is a single term and the summation
+// order cannot matter: with and without re-sorting the runs are bit-identical
+// if, and only if, every history followed its pair.
+TEST(ContactHistory, SurvivesReSortingUnchanged) {
+  const Material m = test::soft_material(0.5);
+  const PairTable table = test::single_species_table(m, 4.1e-6);
+  Particles p;
+  Rng rng(7);
+  const double R = 1.0e-3;
+  for (int k = 0; k < 40; ++k) {
+    // Pair k on a 5 x 8 lattice 20 mm apart, axis random, centres 2R - 2 um apart.
+    const Vec3 c{0.02 * (k % 5), 0.02 * (k / 5), 0.05};
+    const double th = rng.uniform(0, 6.283185307179586), ph = rng.uniform(0.3, 2.8);
+    const Vec3 axis{std::sin(ph) * std::cos(th), std::sin(ph) * std::sin(th), std::cos(ph)};
+    const Vec3 vel{rng.uniform(-15, 15), rng.uniform(-15, 15), rng.uniform(-15, 15)};  // m/s: a cell in ~15 steps
+    const Vec3 shear = cross(axis, Vec3{0, 0, 1}) * 0.02;
+    p.add(2 * k, 0, R, 1e9, c - (R - 1e-6) * axis);
+    p.add(2 * k + 1, 0, R, 1e9, c + (R - 1e-6) * axis);
+    p.v[2 * k] = vel;
+    p.v[2 * k + 1] = vel + shear;
+  }
+  EngineConfig cfg;
+  cfg.dt = 1e-5;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, 0};
+  EngineConfig sorted = cfg, unsorted = cfg;
+  sorted.sort_every = 1;
+  unsorted.sort_every = 1 << 30;
+  Engine a(p, WallSet{}, Wedge{}, table, sorted);
+  Engine b(p, WallSet{}, Wedge{}, table, unsorted);
+  bool order_changed = false;
+  for (int k = 0; k < 30; ++k) {
+    a.invalidate();
+    b.invalidate();
+    a.step();
+    b.step();
+    order_changed = order_changed || a.particles().id != b.particles().id;
+  }
+  ASSERT_TRUE(order_changed);  // else the test would test nothing
+  double touching = 0;
+  for (std::size_t t = 0; t < a.pairs().size(); ++t) touching += norm(a.pairs().history[t]) > 0;
+  EXPECT_EQ(touching, 40);
+  EXPECT_EQ(a.digest(), b.digest());
+}
+
 }  // namespace
 }  // namespace shz
