@@ -40,6 +40,7 @@
 #include "engine/engine.hpp"
 #include "io/config_loader.hpp"
 #include "io/process_clock.hpp"
+#include "io/runtime_env.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
@@ -303,14 +304,7 @@ std::string timings_json(const std::vector<Timing>& ts) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Same OpenMP setting as the shearzone binary (src/main.cpp): passive waiting
-  // unless the user chose a policy; libgomp reads it before main, hence the
-  // one re-execution.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr && std::getenv("SHEARZONE_NO_REEXEC") == nullptr) {
-    setenv("OMP_WAIT_POLICY", "passive", 1);
-    setenv("SHEARZONE_NO_REEXEC", "1", 1);
-    execv("/proc/self/exe", argv);  // on failure just continue with the default policy
-  }
+  shz::io::reexec_with_runtime_defaults(argv);  // as the shearzone binary (io/runtime_env.hpp)
   Options o = parse(argc, argv);
   if (o.micro) {
     int bargc = static_cast<int>(o.bench_args.size());
@@ -362,11 +356,10 @@ int main(int argc, char** argv) {
   const int cores = omp_get_num_procs();
   // The load at the start is other jobs' (at the end it includes this run).
   const bool loaded = load0 > 0.5 * cores;
-  const char* wp = std::getenv("OMP_WAIT_POLICY");
-  const std::string wait_policy = wp ? wp : "default";
+  const std::string wait_policy = shz::io::omp_wait_summary();
   if (o.json) {
     std::cout << std::setprecision(10) << "{\"workload\":\"quick preset, 30-degree wedge, settled, sheared\""
-              << ",\"cores\":" << cores << ",\"omp_wait_policy\":\"" << wait_policy << "\""
+              << ",\"cores\":" << cores << ",\"omp_wait\":\"" << wait_policy << "\""
               << ",\"load_average_start\":" << load0 << ",\"load_average_end\":" << load1
               << ",\"particles\":" << p.particles << ",\"glued_rotating\":" << p.glued_rotating
               << ",\"glued_still\":" << p.glued_still << ",\"pairs\":" << info.pairs
@@ -386,7 +379,7 @@ int main(int argc, char** argv) {
     print_table(p, info, ts, "wedge:");
     if (!fts.empty()) print_table(fp, finfo, fts, "full cell (12 rotated copies of the wedge, as bench/lammps runs):");
     std::cout << "  digests for all thread counts " << (same ? "agree" : "DIFFER") << "\n";
-    std::cout << "  OMP_WAIT_POLICY=" << wait_policy << "; load average " << std::setprecision(2) << load0 << " -> "
+    std::cout << "  " << wait_policy << "; load average " << std::setprecision(2) << load0 << " -> "
               << load1 << " on " << cores << " cores"
               << (loaded ? ": the machine was busy, wall-clock figures (and all multi-thread figures) are not "
                            "representative; see docs/performance.md"

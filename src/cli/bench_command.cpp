@@ -23,6 +23,7 @@
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
 #include "io/process_clock.hpp"
+#include "io/runtime_env.hpp"
 #include "io/progress.hpp"
 
 namespace shz::cli {
@@ -167,6 +168,7 @@ int run_bench(const BenchOptions& o) {
   const double engine_bytes = static_cast<double>(e.memory_bytes());
   const double rss = io::peak_rss_bytes();
   const char* wp = std::getenv("OMP_WAIT_POLICY");
+  const char* spin = std::getenv("GOMP_SPINCOUNT");
   const double load1 = io::load_average();
 
   nlohmann::json j = {
@@ -201,6 +203,7 @@ int run_bench(const BenchOptions& o) {
       {"bed", {{"loaded_from_state", loaded}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
                {"settle_wall_seconds", bed.settle_seconds}, {"filling_height", bed.filling_height}}},
       {"omp_wait_policy", wp ? wp : "default"},
+      {"gomp_spincount", spin ? spin : "default"},
       {"cores", omp_get_num_procs()},
       {"load_average_start", load0},
       {"load_average_end", load1}};
@@ -243,7 +246,7 @@ int run_bench(const BenchOptions& o) {
             << "memory: engine " << (n > 0 ? engine_bytes / n : 0.0) << " bytes/particle, peak RSS "
             << (n > 0 ? rss / n : 0.0) << " bytes/particle\n"
             << "digest: " << e.digest() << "\n"
-            << "OMP_WAIT_POLICY=" << (wp ? wp : "default") << ", load average " << load0 << " -> " << load1
+            << io::omp_wait_summary() << ", load average " << load0 << " -> " << load1
             << " on " << omp_get_num_procs() << " cores"
             << (load0 > 0.5 * omp_get_num_procs() ? " (the machine was busy: wall-clock figures are not representative)" : "")
             << "\n";

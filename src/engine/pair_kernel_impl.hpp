@@ -176,33 +176,6 @@ inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, do
   }
 }
 
-// Asks the cache for what the pairs [p0, p1) will read and add to: the
-// particles' positions, velocities, spins, radii and accumulators. Why: the
-// pair loop streams the pair list (which the hardware prefetches) but reads
-// the particles through indices; once the particles' data outgrow the
-// last-level cache (~30 000 particles here) those loads miss, and the cost
-// per particle-step grew with N (docs/performance.md, "Scaling"). Issued one
-// block ahead, the loads arrive while the block before computes: -29 % pair
-// time at 90 000 particles, +-1 % (noise) at 15 000, bit-identical results.
-inline void prefetch_pairs(const PairKernelArgs& g, long p0, long p1) {
-  for (long p = p0; p < p1; ++p) {
-    const int a = g.a[p], b = g.b[p];
-    __builtin_prefetch(&g.x[a], 0, 2);
-    __builtin_prefetch(&g.v[a], 0, 2);
-    __builtin_prefetch(&g.w[a], 0, 2);
-    __builtin_prefetch(&g.x[b], 0, 2);
-    __builtin_prefetch(&g.v[b], 0, 2);
-    __builtin_prefetch(&g.w[b], 0, 2);
-    __builtin_prefetch(&g.radius[b], 0, 2);
-    if (g.scatter_force != nullptr) {
-      __builtin_prefetch(&g.scatter_force[a], 1, 2);
-      __builtin_prefetch(&g.scatter_torque[a], 1, 2);
-      __builtin_prefetch(&g.scatter_force[b], 1, 2);
-      __builtin_prefetch(&g.scatter_torque[b], 1, 2);
-    }
-  }
-}
-
 // One pair at a time, on doubles.
 inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
   for (long q = q0; q < q1; ++q) {
@@ -235,7 +208,6 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
   Lanes<W, kOut> out;
   for (long qb = q0; qb < q1; qb += B) {
     const int nb = static_cast<int>(std::min<long>(B, q1 - qb));
-    prefetch_pairs(g, qb + B, std::min<long>(qb + 2 * B, q1));
     for (int j = 0; j < nb; j += W) {
       const int m = std::min(W, nb - j);  // lanes past m repeat the last pair
       std::int32_t ta[W], tb[W];

@@ -1,0 +1,48 @@
+#pragma once
+// Process settings that libgomp and glibc read when the program loads, before
+// main: set once and the program re-executed (shearzone and the bench binary).
+//
+// - Waiting at barriers. libgomp's default busy-waits ~300 000 spins (~0.5 ms
+//   here) before sleeping, which collapses when another process shares the
+//   cores (seen: 96 % of the time spinning, 20x slower steps on a loaded
+//   2-core machine). Pure passive waiting (a futex sleep at every barrier)
+//   costs ~40 us per barrier on a VM, 3-4 barriers per step. A short spin,
+//   GOMP_SPINCOUNT=3000 (~50 us), keeps most barriers awake: +3 to +22 % on
+//   2 threads idle (4 of 4 interleaved pairs, hard anchor), and on a loaded
+//   machine it is as fast as passive waiting while 30000 spins halve the speed
+//   (docs/performance.md, "Threads").
+// - Transparent huge pages for the heap (glibc.malloc.hugetlb=1) where the
+//   system leaves them to madvise (Debian's default is "always"): fewer TLB
+//   misses on the particle and pair arrays, -15 to -25 % neighbour-search time.
+// An explicit user setting of any of these variables is respected.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace shz::io {
+
+inline void reexec_with_runtime_defaults(char** argv) {
+  if (std::getenv("SHEARZONE_NO_REEXEC") != nullptr) return;
+  bool changed = false;
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && std::getenv("GOMP_SPINCOUNT") == nullptr) {
+    setenv("GOMP_SPINCOUNT", "3000", 1);
+    changed = true;
+  }
+  if (std::getenv("GLIBC_TUNABLES") == nullptr) {
+    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+    changed = true;
+  }
+  if (!changed) return;
+  setenv("SHEARZONE_NO_REEXEC", "1", 1);
+  execv("/proc/self/exe", argv);  // on failure just continue with the defaults
+}
+
+// "OMP_WAIT_POLICY=..., GOMP_SPINCOUNT=..." as this process runs (for reports).
+inline std::string omp_wait_summary() {
+  const char* wp = std::getenv("OMP_WAIT_POLICY");
+  const char* sc = std::getenv("GOMP_SPINCOUNT");
+  return std::string("OMP_WAIT_POLICY=") + (wp ? wp : "default") + ", GOMP_SPINCOUNT=" + (sc ? sc : "default");
+}
+
+}  // namespace shz::io
