@@ -23,8 +23,8 @@
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
 #include "io/process_clock.hpp"
-#include "io/runtime_env.hpp"
 #include "io/progress.hpp"
+#include "io/runtime_env.hpp"
 
 namespace shz::cli {
 

@@ -28,6 +28,7 @@ struct RebuildScratch {
   // re-sort): pairs of a are old_b / old_h[old_start[a] .. old_start[a + 1]).
   std::vector<std::int32_t> old_a, old_b, old_start;
   std::vector<Vec3> old_h;
+  std::vector<std::int32_t> new_index;                // per particle: its index after the re-sort
   std::vector<std::int32_t> start, order, items, src, cell, fill;
   std::vector<Vec3> img_x;                           // periodic images near the wedge faces
   std::vector<std::vector<std::int32_t>> buf_a, buf_b;  // candidate pairs per thread
@@ -194,13 +195,13 @@ void Engine::rebuild() {
     locality_order(p_.x, CellGrid::around(p_.x, cut_cell), s.order);
     p_.permute(s.order);
     // The kept histories follow their particles to the new indices.
-    s.cell.resize(n);
-    for (std::size_t k = 0; k < n; ++k) s.cell[s.order[k]] = static_cast<std::int32_t>(k);
-    for (auto& a : s.old_a) a = s.cell[a];
-    for (auto& b : s.old_b) b = s.cell[b];
+    s.new_index.resize(n);
+    for (std::size_t k = 0; k < n; ++k) s.new_index[s.order[k]] = static_cast<std::int32_t>(k);
+    for (auto& a : s.old_a) a = s.new_index[a];
+    for (auto& b : s.old_b) b = s.new_index[b];
   }
   // Counting sort of the kept histories by a (stable: pair order within a).
-  {
+  if (!s.old_a.empty()) {
     const std::size_t m = s.old_a.size();
     s.old_start.assign(n + 1, 0);
     for (std::int32_t a : s.old_a) ++s.old_start[a + 1];

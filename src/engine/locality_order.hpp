@@ -6,10 +6,10 @@
 // Why not the grid's own linear order (x fastest, then y, then z): in a wide,
 // shallow bed, particles one cell apart in z are then a whole horizontal
 // layer apart in memory (~20 000 particles in a 200 000-particle cell), so the
-// pair loop's reads of the partner's position, velocity and spin miss the
-// cache, and the cost per particle-step grew with N (docs/performance.md,
-// "Scaling"). Along a Morton curve most neighbours lie within a few hundred
-// particles of each other, whatever the bed's shape.
+// pair loop reads the partners' positions, velocities and spins far from
+// where it is. In the 90 000-particle scaling bed 38 % of the pairs joined
+// particles more than 2048 indices apart in that order, 4.5 % along the
+// Morton curve (docs/performance.md, "What changed in this round").
 #include <algorithm>
 #include <cstdint>
 #include <utility>

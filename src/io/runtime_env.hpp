@@ -2,12 +2,12 @@
 // Process settings that libgomp and glibc read when the program loads, before
 // main: set once and the program re-executed (shearzone and the bench binary).
 //
-// - Waiting at barriers. libgomp's default busy-waits ~300 000 spins (~0.5 ms
-//   here) before sleeping, which collapses when another process shares the
-//   cores (seen: 96 % of the time spinning, 20x slower steps on a loaded
-//   2-core machine). Pure passive waiting (a futex sleep at every barrier)
-//   costs ~40 us per barrier on a VM, 3-4 barriers per step. A short spin,
-//   GOMP_SPINCOUNT=3000 (~50 us), keeps most barriers awake: +3 to +22 % on
+// - Waiting at barriers. libgomp's default busy-waits 300 000 spins before
+//   sleeping, which collapses when another process shares the cores (seen:
+//   96 % of the time spinning, 20x slower steps on a loaded 2-core machine).
+//   Pure passive waiting (a futex sleep at every barrier) cost ~40 us at the
+//   pair loop's barrier on a VM, with 3-4 barriers per step. A short spin,
+//   GOMP_SPINCOUNT=3000, keeps most barriers awake: +3 to +22 % on
 //   2 threads idle (4 of 4 interleaved pairs, hard anchor), and on a loaded
 //   machine it is as fast as passive waiting while 30000 spins halve the speed
 //   (docs/performance.md, "Threads").
