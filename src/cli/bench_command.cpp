@@ -136,12 +136,14 @@ int run_bench(const BenchOptions& o) {
   const long r0 = e.rebuilds();
   e.reset_phase_times();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
-  // long benchmark needs.
+  // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
+  // cli/simulation.cpp): the last step of each run() stores every pair's
+  // results, so the benchmark stores as often as a real run does.
   const bool tty = !o.json && isatty(fileno(stderr));
   io::ProgressOptions po;
   po.quantity = "step";
   io::Progress progress("bench", static_cast<double>(o.steps), tty, {}, po);
-  const long chunk = std::max(1L, std::min(o.steps, 500L));
+  const long chunk = std::max(1L, std::min(o.steps, 200L));
   const double c0 = io::process_cpu_seconds_now(), t0 = io::wall_seconds_now();
   for (long done = 0; done < o.steps;) {
     const long k = std::min(chunk, o.steps - done);

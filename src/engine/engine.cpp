@@ -88,11 +88,11 @@ void Engine::ensure_forces() {
   if (have_forces_) return;
   if (need_rebuild_) rebuild();
   // Forces only: zero-length kick (and wall springs not advanced).
-  forces_and_kick(cfg_.dt, 0.0, 0.0);
+  forces_and_kick(cfg_.dt, 0.0, 0.0, true);
   have_forces_ = true;
 }
 
-void Engine::step() {
+void Engine::advance(bool store) {
   ensure_forces();
   const double dt = cfg_.dt;
   const double h = 0.5 * dt;
@@ -127,7 +127,7 @@ void Engine::step() {
     }
 #pragma omp master
     c1 = omp_get_wtime();
-    if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h);
+    if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store);
   }
   phase_.drift += c1 - c0;
   ++phase_.steps;
@@ -136,7 +136,7 @@ void Engine::step() {
     rebuild();
     const double r1 = omp_get_wtime();
     phase_.neighbour += r1 - r0;
-    forces_and_kick(dt, dt, h);
+    forces_and_kick(dt, dt, h, store);
     const double r2 = omp_get_wtime();
     phase_.pairs += pairs_done_clock_ - r1;
     phase_.particles += r2 - pairs_done_clock_;
@@ -398,7 +398,7 @@ void Engine::LoopSplit::update(long total) {
   cut.swap(next);
 }
 
-void Engine::forces_and_kick(double pair_dt, double wall_dt, double h) {
+void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store) {
   const long n = static_cast<long>(p_.size());
 #pragma omp parallel
   {
@@ -408,13 +408,13 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h) {
       p_.f[i] = Vec3{};
       p_.t[i] = Vec3{};
     }
-    forces_body(pair_dt, wall_dt, h);
+    forces_body(pair_dt, wall_dt, h, store);
   }
   split_pairs_.update(static_cast<long>(pairs_.size()));
   split_particles_.update(static_cast<long>(p_.size()));
 }
 
-void Engine::forces_body(double pair_dt, double wall_dt, double h) {
+void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
   const long np = static_cast<long>(pairs_.size());
   const long n = static_cast<long>(p_.size());
   const int nw = walls_.count();
@@ -480,6 +480,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h) {
   args.first = first;
   args.last = last;
   args.scatter_all = tn == 1;
+  args.store_results = store;
   pair_fn_(args, q0, q1);
   const long* cut = split_pairs_.cut.data();  // the threads' pair ranges
   if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;

@@ -58,8 +58,14 @@ class Engine {
  public:
   Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg);
 
-  void step();
-  void run(long n) { for (long k = 0; k < n; ++k) step(); }
+  // One step; run(n): n steps. Afterwards the per-pair results of the last
+  // force evaluation (PairList force and nxf, for_each_contact) are current.
+  // Within run(n) the steps before the last do not store them where nothing
+  // reads them (one thread: every pair; see PairKernelArgs::store_results):
+  // that saves 48 B of stores per touching pair and step, and changes no bit
+  // of the trajectory.
+  void step() { advance(true); }
+  void run(long n) { for (long k = 0; k < n; ++k) advance(k + 1 == n); }
 
   // Driver controls.
   WallSet& walls() { return walls_; }
@@ -105,9 +111,11 @@ class Engine {
   // half kick v += h F / m. forces_and_kick opens a parallel region;
   // forces_body is its content, to be called by every thread of a team as the
   // last work of the region (its last loop has no barrier of its own).
-  void forces_and_kick(double pair_dt, double wall_dt, double h);
-  void forces_body(double pair_dt, double wall_dt, double h);
+  // store: write every pair's force and nxf (PairKernelArgs::store_results).
+  void forces_and_kick(double pair_dt, double wall_dt, double h, bool store);
+  void forces_body(double pair_dt, double wall_dt, double h, bool store);
   void ensure_forces();
+  void advance(bool store_pair_results);
 
   Particles p_;
   WallSet walls_;

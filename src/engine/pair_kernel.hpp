@@ -48,6 +48,11 @@ struct PairKernelArgs {
   const std::int32_t* first = nullptr;
   const std::int32_t* last = nullptr;
   bool scatter_all = false;
+  // Whether force and nxf are written for every touching pair. When false
+  // they are written only for pairs that are not scattered in full (the
+  // later gather reads those); the rest keep stale values, which the engine
+  // never reads (Engine::step stores them on the last step of every run).
+  bool store_results = true;
 };
 
 using PairKernelFn = void (*)(const PairKernelArgs&, long q0, long q1);

@@ -149,21 +149,29 @@ inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, do
                            double fz, double nx, double ny, double nz, double hx, double hy, double hz, double Ra,
                            double Rb) {
   g.overlap[p] = xi;
-  g.force[p] = {fx, fy, fz};
-  g.nxf[p] = {nx, ny, nz};
   g.history[p] = {hx, hy, hz};
-  if (g.scatter_force == nullptr) return;
+  if (g.scatter_force == nullptr) {
+    g.force[p] = {fx, fy, fz};
+    g.nxf[p] = {nx, ny, nz};
+    return;
+  }
   // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
   // back into its own frame when it meets a through a wedge image.
   const int a = g.a[p], b = g.b[p], k = g.image[p];
+  const bool to_a = g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1);
+  const bool to_b = g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1);
+  if (g.store_results || !(to_a && to_b)) {
+    g.force[p] = {fx, fy, fz};
+    g.nxf[p] = {nx, ny, nz};
+  }
   Vec3* sf = g.scatter_force;
   Vec3* st = g.scatter_torque;
   const double ra = -Ra, rb = -Rb;
-  if (g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1)) {
+  if (to_a) {
     sf[a].x += fx; sf[a].y += fy; sf[a].z += fz;
     st[a].x += ra * nx; st[a].y += ra * ny; st[a].z += ra * nz;
   }
-  if (g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1)) {
+  if (to_b) {
     const double tx = rb * nx, ty = rb * ny, tz = rb * nz;
     if (k == 0) {
       sf[b].x -= fx; sf[b].y -= fy; sf[b].z -= fz;

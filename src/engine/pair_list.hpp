@@ -20,8 +20,9 @@ struct PairList {
   std::vector<std::int32_t> a, b;
   std::vector<std::int8_t> image;
   std::vector<Vec3> history;           // elastic tangential force on a, a's frame
-  // results of the current step, in a's frame: force on a, and n x f_t, from
-  // which the torques follow as -R_a (n x f_t) on a and -R_b (n x f_t) on b
+  // results of the last step of a run (Engine::run), in a's frame: force on
+  // a, and n x f_t, from which the torques follow as -R_a (n x f_t) on a and
+  // -R_b (n x f_t) on b; within a run only those the gather reads are kept
   std::vector<Vec3> force, nxf;
   std::vector<double> overlap;         // xi; <= 0 when apart
   // gather table: pairs touching particle i are entry[offset[i] .. offset[i+1]),

@@ -96,6 +96,27 @@ TEST(PairKernel, ThreadCountsGiveTheSameBits) {
   omp_set_num_threads(saved);
 }
 
+// Engine::run(n) skips storing per-pair force and n x f_t on its first n-1
+// steps where no gather reads them. That must change no bit: the same state,
+// and after the run the same per-pair results, as n single steps (which store
+// every step), on one thread and on three (where the gathered particles'
+// pairs must still be stored on every step).
+TEST(PairKernel, SkippingUnreadPairResultsChangesNoBit) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    Engine lazy = dense_wedge(PairKernel::Auto), stored = dense_wedge(PairKernel::Auto);
+    lazy.run(1500);
+    for (int k = 0; k < 1500; ++k) stored.step();
+    EXPECT_EQ(lazy.digest(), stored.digest()) << threads << " threads";
+    EXPECT_TRUE(same_bits(lazy.particles().f, stored.particles().f)) << threads << " threads";
+    EXPECT_TRUE(same_bits(lazy.pairs().force, stored.pairs().force)) << threads << " threads";
+    EXPECT_TRUE(same_bits(lazy.pairs().nxf, stored.pairs().nxf)) << threads << " threads";
+    EXPECT_TRUE(same_bits(lazy.pairs().history, stored.pairs().history)) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(PairKernel, AutoPicksASupportedWidth) {
   const PairKernel k = resolve_pair_kernel(PairKernel::Auto);
   EXPECT_NE(k, PairKernel::Auto);
