@@ -83,10 +83,89 @@ struct Pack {
     for (int l = 0; l < W; ++l) r[l] = base[idx[l]];
     return r;
   }
+  // x, y, z of W consecutive 3-double records at p (p[3 l], p[3 l + 1],
+  // p[3 l + 2] into lane l): contiguous loads and permutes with AVX-512,
+  // lane by lane otherwise.
+  static void load_xyz(const double* p, Pack& x, Pack& y, Pack& z) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      const __m512d l0 = _mm512_loadu_pd(p), l1 = _mm512_loadu_pd(p + 8), l2 = _mm512_loadu_pd(p + 16);
+      // Lanes 0..7 of (l0, l1) are 0..7, 8..15; the second step takes 8..15 from l2.
+      const __m512d tx = _mm512_permutex2var_pd(l0, _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), l1);
+      const __m512d ty = _mm512_permutex2var_pd(l0, _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), l1);
+      const __m512d tz = _mm512_permutex2var_pd(l0, _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), l1);
+      x = Pack((V)_mm512_permutex2var_pd(tx, _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), l2));
+      y = Pack((V)_mm512_permutex2var_pd(ty, _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14), l2));
+      z = Pack((V)_mm512_permutex2var_pd(tz, _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), l2));
+      return;
+#endif
+    }
+    for (int l = 0; l < W; ++l) {
+      x.v[l] = p[3 * l];
+      y.v[l] = p[3 * l + 1];
+      z.v[l] = p[3 * l + 2];
+    }
+  }
   static Pack from_bytes(const std::int8_t* p) {
     typename ByteVector<W>::type b;
     std::memcpy(&b, p, sizeof b);
     return Pack(__builtin_convertvector(b, V));
+  }
+
+  // Lanes where a > b as bits (lane l is bit l; NaN compares false, as in
+  // scalar code).
+  static unsigned greater_bits(const Pack& a, const Pack& b) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      return _mm512_cmp_pd_mask((__m512d)a.v, (__m512d)b.v, _CMP_GT_OQ);
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX__)
+      return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd((__m256d)a.v, (__m256d)b.v, _CMP_GT_OQ)));
+#endif
+    } else {
+      return static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd((__m128d)a.v, (__m128d)b.v)));
+    }
+    unsigned bits = 0;
+    for (int l = 0; l < W; ++l) bits |= static_cast<unsigned>(a.v[l] > b.v[l]) << l;
+    return bits;
+  }
+  // The lanes whose bit is set, in lane order, to dst[0 .. popcount(bits));
+  // dst must have room for W values (the rest of them is overwritten).
+  void compress_store(double* dst, unsigned bits) const {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      _mm512_storeu_pd(dst, _mm512_maskz_compress_pd(static_cast<__mmask8>(bits), (__m512d)v));
+      return;
+#endif
+    }
+    alignas(64) double t[W];
+    store(t);
+    int n = 0;
+    for (int l = 0; l < W; ++l) {
+      dst[n] = t[l];
+      n += static_cast<int>((bits >> l) & 1u);
+    }
+  }
+  static void compress_store(std::int32_t* dst, unsigned bits, const Index& idx) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      // AVX512F compresses 16 int32 lanes; the upper 8 are masked off. (The
+      // masked insert and extract: the plain ones' undefined operands trip
+      // GCC 12's -Wmaybe-uninitialized.)
+      const __m512i zero = _mm512_setzero_si512();
+      const __m512i wide = _mm512_mask_inserti64x4(zero, (__mmask8)0xFF, zero, (__m256i)idx, 0);
+      const __m512i packed = _mm512_maskz_compress_epi32(static_cast<__mmask16>(bits), wide);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst),
+                          _mm512_mask_extracti64x4_epi64(_mm256_setzero_si256(), (__mmask8)0xFF, packed, 0));
+      return;
+#endif
+    }
+    int n = 0;
+    for (int l = 0; l < W; ++l) {
+      dst[n] = idx[l];
+      n += static_cast<int>((bits >> l) & 1u);
+    }
   }
 
   Pack& operator+=(const Pack& o) { v += o.v; return *this; }

@@ -3,13 +3,14 @@
 // files only, each compiled for its instruction set.
 //
 // Doubles (W = 1): one pair at a time, apart pairs skipped after the
-// separation. Packs (W > 1): blocks of 16 W pairs; first the separation of
-// every pair of the block, W at a time, with the particles' data loaded by
-// gathers (wedge images turned per lane exactly as the scalar code turns
-// them), apart pairs finished there; then the contact law on the block's
-// touching pairs, packed W at a time. Results are written back lane by
-// lane, in pair order, so that scattered sums are added in the same order
-// for every W.
+// separation. Packs (W > 1): first the separation of W consecutive pairs,
+// with the particles' data loaded by gathers (wedge images turned per lane
+// exactly as the scalar code turns them) and the pairs' old histories by
+// contiguous loads; apart pairs are finished there, touching ones queued
+// (SIMD compress: contiguous, in pair order). Then the contact law on the
+// queue, W at a time, whenever 16 W are queued and at the end. Results are
+// written back lane by lane, in pair order, so that scattered sums are added
+// in the same order for every W.
 //
 // Double arithmetic outside the packs is written out by component so that
 // these translation units emit no out-of-line copies of shared inline
@@ -111,14 +112,13 @@ struct PackedPairs {
   PairInputs<T> inputs(const PairKernelArgs& g) const {
     return {at(g.x, a3), turned(at(g.x, b3)), T::gather(g.radius, a), T::gather(g.radius, b)};
   }
-  // q: the lanes' pairs (for the history).
-  PairMotion<T> motion(const PairKernelArgs& g, const Index& q) const {
+  // The lanes' motion; history not filled (the caller has it).
+  PairMotion<T> motion(const PairKernelArgs& g) const {
     PairMotion<T> mo;
     mo.va = at(g.v, a3);
     mo.wa = at(g.w, a3);
     mo.vb = turned(at(g.v, b3));
     mo.wb = turned(at(g.w, b3));
-    mo.history = at(g.history, q + q + q);
     static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
     const double* t = &g.table[0].E_star;
     if (g.n_species == 1) {
@@ -202,83 +202,141 @@ inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
   }
 }
 
-// W pairs at a time, in blocks: first the separation of every pair of the
-// block (apart ones are done then), then the contact law on the touching
-// pairs only, packed W at a time, in pair order.
+// The touching pairs that the separation pass found, queued in pair order
+// with what the contact law needs of that pass: stored contiguously (SIMD
+// compress), so that the law's pass loads W of them at once instead of
+// gathering them lane by lane.
+template <int W>
+struct TouchingQueue {
+  static constexpr int kBatch = 16 * W;  // the law runs once this many are queued
+  static constexpr int kCap = kBatch + 2 * W;  // + one pack's compress + the padding of the last pack
+  enum { DX = 0, DY, DZ, DIST, XI, RA, RB, IMG, HX, HY, HZ, kFields };
+  alignas(64) double v[kFields][kCap];
+  alignas(64) std::int32_t q[kCap], a[kCap], b[kCap];
+  int n = 0;
+};
+
+// The contact law on queue entries [0, count) (count: a multiple of W; real
+// entries end at `real`, those past it repeat the last one), results written
+// back lane by lane in pair order; then entries [count, n) move to the front.
+template <int W, class T>
+void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& tq, int count, int real) {
+  using Q = TouchingQueue<W>;
+  enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
+  Lanes<W, kOut> out;
+  for (int t = 0; t < count; t += W) {
+    const int m = std::min(W, real - t);
+    const PackedPairs<W, T> lanes(g, T::load_index(tq.a + t), T::load_index(tq.b + t), T::load(tq.v[Q::IMG] + t));
+    TSeparation<T> sep;
+    sep.d = {T::load(tq.v[Q::DX] + t), T::load(tq.v[Q::DY] + t), T::load(tq.v[Q::DZ] + t)};
+    sep.dist = T::load(tq.v[Q::DIST] + t);
+    sep.xi = T::load(tq.v[Q::XI] + t);
+    const T Ra = T::load(tq.v[Q::RA] + t), Rb = T::load(tq.v[Q::RB] + t);
+    PairMotion<T> mo = lanes.motion(g);
+    mo.history = {T::load(tq.v[Q::HX] + t), T::load(tq.v[Q::HY] + t), T::load(tq.v[Q::HZ] + t)};
+    const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
+    const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
+    out.put3(FO, c.force);
+    out.put3(NX, cross(kin.n, c.f_t));
+    out.put3(HI, c.history);
+    for (int l = 0; l < m; ++l) {
+      const int e = t + l;
+      store_touching(g, q0, q1, tq.q[e], tq.v[Q::XI][e], out.v[FO][l], out.v[FO + 1][l], out.v[FO + 2][l],
+                     out.v[NX][l], out.v[NX + 1][l], out.v[NX + 2][l], out.v[HI][l], out.v[HI + 1][l],
+                     out.v[HI + 2][l], tq.v[Q::RA][e], tq.v[Q::RB][e]);
+    }
+  }
+  const int rest = tq.n - count;
+  for (int r = 0; r < rest; ++r) {
+    for (int f = 0; f < Q::kFields; ++f) tq.v[f][r] = tq.v[f][count + r];
+    tq.q[r] = tq.q[count + r];
+    tq.a[r] = tq.a[count + r];
+    tq.b[r] = tq.b[count + r];
+  }
+  tq.n = std::max(rest, 0);
+}
+
+// W pairs at a time: the separation (apart pairs are done then), the touching
+// ones queued; the contact law on the queue, W at a time, in pair order,
+// whenever a batch is full and at the end.
 template <int W, class T>
 void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
   using Index = typename T::Index;
-  constexpr int B = 16 * W;  // pairs per block
-  enum { DX = 0, DY, DZ, DIST, XI, RA, RB, IMG, kSep };
-  enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
-  Lanes<B, kSep> blk;                     // separations of the block, by pair
-  alignas(64) std::int32_t touching[B + W];  // block positions of touching pairs
-  Lanes<W, kOut> out;
-  for (long qb = q0; qb < q1; qb += B) {
-    const int nb = static_cast<int>(std::min<long>(B, q1 - qb));
-    for (int j = 0; j < nb; j += W) {
-      const int m = std::min(W, nb - j);  // lanes past m repeat the last pair
-      std::int32_t ta[W], tb[W];
-      std::int8_t tk[W];
-      const std::int32_t* pa = g.a + qb + j;
-      const std::int32_t* pb = g.b + qb + j;
-      const std::int8_t* pk = g.image + qb + j;
-      if (m < W) {
-        for (int l = 0; l < W; ++l) {
-          const long p = qb + j + std::min(l, m - 1);
-          ta[l] = g.a[p];
-          tb[l] = g.b[p];
-          tk[l] = g.image[p];
-        }
-        pa = ta;
-        pb = tb;
-        pk = tk;
+  using Q = TouchingQueue<W>;
+  Q tq;
+  const T zero(0.0);
+  alignas(64) static constexpr std::int32_t kLanes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Index lane_index = T::load_index(kLanes);
+  alignas(64) double xi[W];
+  for (long qb = q0; qb < q1; qb += W) {
+    const int m = static_cast<int>(std::min<long>(W, q1 - qb));  // lanes past m repeat the last pair
+    std::int32_t ta[W], tb[W];
+    std::int8_t tk[W];
+    const std::int32_t* pa = g.a + qb;
+    const std::int32_t* pb = g.b + qb;
+    const std::int8_t* pk = g.image + qb;
+    if (m < W) {
+      for (int l = 0; l < W; ++l) {
+        const long p = qb + std::min(l, m - 1);
+        ta[l] = g.a[p];
+        tb[l] = g.b[p];
+        tk[l] = g.image[p];
       }
-      const T k = T::from_bytes(pk);
-      const PackedPairs<W, T> lanes(g, T::load_index(pa), T::load_index(pb), k);
-      const PairInputs<T> in = lanes.inputs(g);
-      const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
-      sep.d.x.store(blk.v[DX] + j);
-      sep.d.y.store(blk.v[DY] + j);
-      sep.d.z.store(blk.v[DZ] + j);
-      sep.dist.store(blk.v[DIST] + j);
-      sep.xi.store(blk.v[XI] + j);
-      in.Ra.store(blk.v[RA] + j);
-      in.Rb.store(blk.v[RB] + j);
-      k.store(blk.v[IMG] + j);
+      pa = ta;
+      pb = tb;
+      pk = tk;
     }
-    int nt = 0;
-    for (int j = 0; j < nb; ++j) {
-      const double xi = blk.v[XI][j];
-      if (xi > 0) touching[nt++] = j;
-      else store_apart(g, qb + j, xi);
+    const T k = T::from_bytes(pk);
+    const Index ia = T::load_index(pa), ib = T::load_index(pb);
+    const PackedPairs<W, T> lanes(g, ia, ib, k);
+    const PairInputs<T> in = lanes.inputs(g);
+    const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
+    const unsigned valid = (1u << m) - 1u;
+    const unsigned touch = T::greater_bits(sep.xi, zero) & valid;
+    sep.xi.store(xi);
+    for (unsigned apart = ~touch & valid; apart != 0; apart &= apart - 1u) {
+      const int l = __builtin_ctz(apart);
+      store_apart(g, qb + l, xi[l]);
     }
-    if (nt == 0) continue;
-    for (int l = 0; l < W; ++l) touching[nt + l] = touching[nt - 1];
-    for (int t = 0; t < nt; t += W) {
-      const int m = std::min(W, nt - t);
-      const Index j = T::load_index(touching + t);
-      const Index q = j + static_cast<std::int32_t>(qb);
-      const PackedPairs<W, T> lanes(g, T::gather(g.a, q), T::gather(g.b, q), T::gather(blk.v[IMG], j));
-      TSeparation<T> sep;
-      sep.d = {T::gather(blk.v[DX], j), T::gather(blk.v[DY], j), T::gather(blk.v[DZ], j)};
-      sep.dist = T::gather(blk.v[DIST], j);
-      sep.xi = T::gather(blk.v[XI], j);
-      const T Ra = T::gather(blk.v[RA], j), Rb = T::gather(blk.v[RB], j);
-      const PairMotion<T> mo = lanes.motion(g, q);
-      const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
-      const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
-      out.put3(FO, c.force);
-      out.put3(NX, cross(kin.n, c.f_t));
-      out.put3(HI, c.history);
-      for (int l = 0; l < m; ++l) {
-        const int jl = touching[t + l];
-        store_touching(g, q0, q1, qb + jl, blk.v[XI][jl], out.v[FO][l], out.v[FO + 1][l], out.v[FO + 2][l],
-                       out.v[NX][l], out.v[NX + 1][l], out.v[NX + 2][l], out.v[HI][l], out.v[HI + 1][l],
-                       out.v[HI + 2][l], blk.v[RA][jl], blk.v[RB][jl]);
-      }
+    if (touch == 0) continue;
+    const int n = tq.n;
+    sep.d.x.compress_store(tq.v[Q::DX] + n, touch);
+    sep.d.y.compress_store(tq.v[Q::DY] + n, touch);
+    sep.d.z.compress_store(tq.v[Q::DZ] + n, touch);
+    sep.dist.compress_store(tq.v[Q::DIST] + n, touch);
+    sep.xi.compress_store(tq.v[Q::XI] + n, touch);
+    in.Ra.compress_store(tq.v[Q::RA] + n, touch);
+    in.Rb.compress_store(tq.v[Q::RB] + n, touch);
+    k.compress_store(tq.v[Q::IMG] + n, touch);
+    // The old histories of the W pairs: contiguous, so loaded here at once
+    // rather than gathered for the touching ones later.
+    TVec3<T> h;
+    if (m == W) {
+      T::load_xyz(&g.history[qb].x, h.x, h.y, h.z);
+    } else {
+      std::int32_t h3[W];
+      for (int l = 0; l < W; ++l) h3[l] = static_cast<std::int32_t>(3 * (qb + std::min(l, m - 1)));
+      h = lanes.at(g.history, T::load_index(h3));
     }
+    h.x.compress_store(tq.v[Q::HX] + n, touch);
+    h.y.compress_store(tq.v[Q::HY] + n, touch);
+    h.z.compress_store(tq.v[Q::HZ] + n, touch);
+    T::compress_store(tq.q + n, touch, lane_index + static_cast<std::int32_t>(qb));
+    T::compress_store(tq.a + n, touch, ia);
+    T::compress_store(tq.b + n, touch, ib);
+    tq.n = n + __builtin_popcount(touch);
+    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, q1, tq, tq.n / W * W, tq.n);
   }
+  if (tq.n == 0) return;
+  // The last pack: entries past the queue's end repeat its last one.
+  const int real = tq.n, padded = (real + W - 1) / W * W;
+  for (int e = real; e < padded; ++e) {
+    for (int f = 0; f < Q::kFields; ++f) tq.v[f][e] = tq.v[f][real - 1];
+    tq.q[e] = tq.q[real - 1];
+    tq.a[e] = tq.a[real - 1];
+    tq.b[e] = tq.b[real - 1];
+  }
+  law_on_queue<W, T>(g, q0, q1, tq, padded, real);
 }
 
 template <int W, class T>
