@@ -106,6 +106,39 @@ struct Pack {
       z.v[l] = p[3 * l + 2];
     }
   }
+  // x, y, z of the 3-double records base + 3 idx[l] into lane l.
+  static void gather_xyz(const double* base, const std::int32_t* idx, Pack& x, Pack& y, Pack& z) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      // Two records per register ([x y z 0 x' y' z' 0]: masked loads, which
+      // touch only their lanes' memory; the second one addressed 4 doubles
+      // before its record so that it lands in lanes 4..6, by integer
+      // arithmetic, as that address may lie before the array), then two
+      // rounds of two-register permutes: 8 loads and 7 permutes instead of
+      // 3 gathers, 1.05-1.10x the pair loop on the anchors (AMD Zen 5).
+      const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(base);
+      auto two = [&](int l) {
+        const __m512d r = _mm512_maskz_loadu_pd(0x07, base + 3 * idx[l]);
+        const std::uintptr_t second = at + 24 * static_cast<std::uintptr_t>(idx[l + 1]) - 32;
+        return _mm512_mask_loadu_pd(r, 0x70, reinterpret_cast<const double*>(second));
+      };
+      const __m512d r01 = two(0), r23 = two(2), r45 = two(4), r67 = two(6);
+      const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+      const __m512d a = _mm512_permutex2var_pd(r01, xy, r23), c = _mm512_permutex2var_pd(r45, xy, r67);
+      const __m512d b = _mm512_permutex2var_pd(r01, zz, r23), d = _mm512_permutex2var_pd(r45, zz, r67);
+      const __m512i lo = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+      x = Pack((V)_mm512_permutex2var_pd(a, lo, c));
+      y = Pack((V)_mm512_permutex2var_pd(a, hi, c));
+      z = Pack((V)_mm512_permutex2var_pd(b, lo, d));
+      return;
+#endif
+    }
+    const Index i = load_index(idx);
+    const Index i3 = i + i + i;
+    x = gather(base, i3);
+    y = gather(base + 1, i3);
+    z = gather(base + 2, i3);
+  }
   static Pack from_bytes(const std::int8_t* p) {
     typename ByteVector<W>::type b;
     std::memcpy(&b, p, sizeof b);

@@ -82,18 +82,17 @@ inline PairMotion<double> load_motion(const PairKernelArgs& g, long p) {
 }
 
 // Packs: the W pairs whose a, b and image are given, lane by lane. Vectors
-// are read with gathers from the Vec3 arrays (3 doubles per particle).
+// are read from the Vec3 arrays (3 doubles per particle) by gather_xyz
+// (core/simd_pack.hpp), with the indices in memory.
 template <int W, class T>  // T: Pack<W> (core/simd_pack.hpp)
 struct PackedPairs {
   using Index = typename T::Index;
-  Index a, b, a3, b3;
+  Index a, b;
   typename T::Mask straight;  // per lane: image == 0
   T c, s;                     // per lane: the rotation that meets a (image lanes)
 
   // a, b: the lanes' particles; k: their images (-1, 0, +1) as doubles.
   PackedPairs(const PairKernelArgs& g, const Index& pa, const Index& pb, const T& k) : a(pa), b(pb) {
-    a3 = a + a + a;
-    b3 = b + b + b;
     const T zero(0.0);
     const auto plus = k > zero;
     straight = k == zero;
@@ -109,16 +108,22 @@ struct PackedPairs {
     const TVec3<T> r{c * u.x - s * u.y, s * u.x + c * u.y, u.z};
     return {select(straight, u.x, r.x), select(straight, u.y, r.y), u.z};
   }
-  PairInputs<T> inputs(const PairKernelArgs& g) const {
-    return {at(g.x, a3), turned(at(g.x, b3)), T::gather(g.radius, a), T::gather(g.radius, b)};
+  PairInputs<T> inputs(const PairKernelArgs& g, const std::int32_t* ia, const std::int32_t* ib) const {
+    return {at(g.x, ia), turned(at(g.x, ib)), T::gather(g.radius, a), T::gather(g.radius, b)};
   }
-  // The lanes' motion; history not filled (the caller has it).
-  PairMotion<T> motion(const PairKernelArgs& g) const {
+  static TVec3<T> at(const Vec3* base, const std::int32_t* idx) {
+    TVec3<T> u;
+    T::gather_xyz(&base[0].x, idx, u.x, u.y, u.z);
+    return u;
+  }
+  // The lanes' motion (ia, ib: the lanes' a and b in memory); history not
+  // filled (the caller has it).
+  PairMotion<T> motion(const PairKernelArgs& g, const std::int32_t* ia, const std::int32_t* ib) const {
     PairMotion<T> mo;
-    mo.va = at(g.v, a3);
-    mo.wa = at(g.w, a3);
-    mo.vb = turned(at(g.v, b3));
-    mo.wb = turned(at(g.w, b3));
+    mo.va = at(g.v, ia);
+    mo.wa = at(g.w, ia);
+    mo.vb = turned(at(g.v, ib));
+    mo.wb = turned(at(g.w, ib));
     static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
     const double* t = &g.table[0].E_star;
     if (g.n_species == 1) {
@@ -232,7 +237,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     sep.dist = T::load(tq.v[Q::DIST] + t);
     sep.xi = T::load(tq.v[Q::XI] + t);
     const T Ra = T::load(tq.v[Q::RA] + t), Rb = T::load(tq.v[Q::RB] + t);
-    PairMotion<T> mo = lanes.motion(g);
+    PairMotion<T> mo = lanes.motion(g, tq.a + t, tq.b + t);
     mo.history = {T::load(tq.v[Q::HX] + t), T::load(tq.v[Q::HY] + t), T::load(tq.v[Q::HZ] + t)};
     const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
     const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
@@ -289,7 +294,7 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     const T k = T::from_bytes(pk);
     const Index ia = T::load_index(pa), ib = T::load_index(pb);
     const PackedPairs<W, T> lanes(g, ia, ib, k);
-    const PairInputs<T> in = lanes.inputs(g);
+    const PairInputs<T> in = lanes.inputs(g, pa, pb);
     const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
     const unsigned valid = (1u << m) - 1u;
     const unsigned touch = T::greater_bits(sep.xi, zero) & valid;
