@@ -100,11 +100,15 @@ struct Pack {
       return;
 #endif
     }
+    alignas(64) double t[3][W];
     for (int l = 0; l < W; ++l) {
-      x.v[l] = p[3 * l];
-      y.v[l] = p[3 * l + 1];
-      z.v[l] = p[3 * l + 2];
+      t[0][l] = p[3 * l];
+      t[1][l] = p[3 * l + 1];
+      t[2][l] = p[3 * l + 2];
     }
+    x = load(t[0]);
+    y = load(t[1]);
+    z = load(t[2]);
   }
   // x, y, z of the 3-double records base + 3 idx[l] into lane l.
   static void gather_xyz(const double* base, const std::int32_t* idx, Pack& x, Pack& y, Pack& z) {

@@ -73,6 +73,7 @@ inline WallTouch touch_wall(const WallSet& ws, int nf, int wi, const Vec3& x, do
   if (cylinder_may_touch(ws.cylinders[wi - nf], r2, R)) return ws.cylinders[wi - nf].touch(x, R);
   return WallTouch{};
 }
+
 }  // namespace
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
@@ -82,6 +83,34 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
   rot_minus_ = wedge_.rotation(-1);
   kernel_ = resolve_pair_kernel(cfg_.kernel);
   pair_fn_ = pair_kernel_function(kernel_);
+  wall_fn_ = wall_kernel_function(kernel_);
+}
+
+void Engine::ensure_thread_scratch() {
+  const std::size_t nth = static_cast<std::size_t>(omp_get_max_threads());
+  if (wall_contacts_.size() < nth) wall_contacts_.resize(nth);
+}
+
+void Engine::wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const {
+  WallKernelArgs a;
+  a.walls = &walls_;
+  a.x = p_.x.data();
+  a.v = p_.v.data();
+  a.w = p_.w.data();
+  a.radius = p_.radius.data();
+  a.motion = p_.motion.data();
+  a.species = p_.species.data();
+  a.table = table_.size() > 0 ? &table_.wall(0) : nullptr;
+  a.n_species = table_.size();
+  a.dt = wall_dt;
+  a.p0 = p0;
+  a.p1 = p1;
+  for (int wi = 0; wi < walls_.count(); ++wi) {
+    a.wall = wi;
+    a.history = p_.wall_history[wi].data();
+    a.out = &out[wi];
+    wall_fn_(a);
+  }
 }
 
 void Engine::ensure_forces() {
@@ -100,6 +129,7 @@ void Engine::advance(bool store) {
   const RotZ spin = RotZ::angle(glued_omega_ * dt);
   const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
   double max_d2 = 0;
+  ensure_thread_scratch();
   const double c0 = omp_get_wtime();
   double c1 = c0;
   // One parallel region per step unless the list must be rebuilt: drift, then
@@ -400,6 +430,7 @@ void Engine::LoopSplit::update(long total) {
 
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store) {
   const long n = static_cast<long>(p_.size());
+  ensure_thread_scratch();
 #pragma omp parallel
   {
     // The scatter's accumulators start at +0 (the drift does this in step()).
@@ -418,7 +449,6 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
   const long np = static_cast<long>(pairs_.size());
   const long n = static_cast<long>(p_.size());
   const int nw = walls_.count();
-  const int nf = static_cast<int>(walls_.floors.size());
   const Vec3 g = cfg_.gravity;
   const double damp = cfg_.damping;
   // Raw pointers: the loops below are the hot path, and this spares the
@@ -488,6 +518,11 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
 #pragma omp barrier
   if (tid == 0) pairs_done_clock_ = omp_get_wtime();
   clock0 = tn > 1 ? omp_get_wtime() : 0.0;
+  // Wall contacts of this thread's particles, wall by wall, on packs
+  // (engine/wall_kernel.hpp); each wall's list is in particle order.
+  std::array<WallContacts, kMaxWalls>& wc = wall_contacts_[tid];
+  wall_contacts(p0, p1, wall_dt, wc);
+  std::array<long, kMaxWalls> next{};  // per wall: its next contact
   // Per particle: gather (fixed order), walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
   // parallel region, whose end is one.
@@ -520,27 +555,29 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
     const std::uint8_t m = motion[i];
     double disk_tz = 0;
     if (m == kFree) {
-      const SphereState s{x[i], v[i], w[i], R};
-      const PairParams& wp = table_.wall(species[i]);
-      const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
+      // This particle's wall contacts, evaluated above, in wall order; the
+      // springs and forces of contacts that ended are erased.
       const std::uint8_t was = wall_touch_[i];
       std::uint8_t now = 0;
       for (int wi = 0; wi < nw; ++wi) {
-        const WallTouch wt = touch_wall(walls_, nf, wi, s.x, r2, R);
-        if (wt.xi <= 0) {
-          if (was & (1u << wi)) {
-            p_.wall_history[wi][i] = {};
-            wall_force_[wi][i] = {};
-          }
-          continue;
+        using C = WallContacts;
+        const C& c = wc[wi];
+        const long e = next[wi];
+        if (e < c.n && c.particle[e] == i) {
+          next[wi] = e + 1;
+          now |= static_cast<std::uint8_t>(1u << wi);
+          const Vec3 F{c.out[C::FX][e], c.out[C::FY][e], c.out[C::FZ][e]};
+          p_.wall_history[wi][i] = {c.out[C::HX][e], c.out[C::HY][e], c.out[C::HZ][e]};
+          wall_force_[wi][i] = F;
+          f += F;
+          t += Vec3{c.out[C::TX][e], c.out[C::TY][e], c.out[C::TZ][e]};
+          // cross(point, F).z reads only the point's x and y.
+          const Vec3 point{c.out[C::PX][e], c.out[C::PY][e], 0.0};
+          if (wall_rotates(walls_, wi, point)) disk_tz -= cross(point, F).z;
+        } else if (was & (1u << wi)) {
+          p_.wall_history[wi][i] = {};
+          wall_force_[wi][i] = {};
         }
-        now |= static_cast<std::uint8_t>(1u << wi);
-        const WallContactResult r = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], wall_dt);
-        p_.wall_history[wi][i] = r.c.history;
-        wall_force_[wi][i] = r.c.force;
-        f += r.c.force;
-        t += r.torque;
-        if (wall_rotates(walls_, wi, wt.point)) disk_tz -= cross(wt.point, r.c.force).z;
       }
       wall_touch_[i] = now;
       f += p_.mass[i] * g;
@@ -563,29 +600,20 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
 
 
 double Engine::wall_seconds_per_step(int reps) const {
-  // The wall part of forces_body, on copies of the histories: the same tests
-  // and contact law, none of the state written. The sum keeps the compiler
-  // from dropping the work.
+  // The wall part of forces_body: the same kernel, into scratch lists, none
+  // of the state written. The sum keeps the compiler from dropping the work.
   const long n = static_cast<long>(p_.size());
-  const int nf = static_cast<int>(walls_.floors.size());
-  const int nw = walls_.count();
-  const double dt = cfg_.dt;
+  std::vector<std::array<WallContacts, kMaxWalls>> scratch(static_cast<std::size_t>(omp_get_max_threads()));
   double sink = 0;
   const double t0 = omp_get_wtime();
   for (int r = 0; r < reps; ++r) {
-#pragma omp parallel for schedule(static) reduction(+ : sink)
-    for (long i = 0; i < n; ++i) {
-      if (p_.motion[i] != kFree) continue;
-      const double R = p_.radius[i];
-      const SphereState s{p_.x[i], p_.v[i], p_.w[i], R};
-      const PairParams& wp = table_.wall(p_.species[i]);
-      const double r2 = s.x.x * s.x.x + s.x.y * s.x.y;
-      for (int wi = 0; wi < nw; ++wi) {
-        const WallTouch wt = touch_wall(walls_, nf, wi, s.x, r2, R);
-        if (wt.xi <= 0) continue;
-        const WallContactResult c = wall_contact(s, wt.n, wt.xi, wt.v_wall, wp, p_.wall_history[wi][i], dt);
-        sink += c.c.force.z + c.torque.z;
-      }
+#pragma omp parallel reduction(+ : sink)
+    {
+      const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
+      std::array<WallContacts, kMaxWalls>& wc = scratch[tid];
+      wall_contacts(n * tid / tn, n * (tid + 1) / tn, cfg_.dt, wc);
+      for (int wi = 0; wi < walls_.count(); ++wi)
+        for (long e = 0; e < wc[wi].n; ++e) sink += wc[wi].out[WallContacts::FZ][e] + wc[wi].out[WallContacts::TZ][e];
     }
   }
   const double t = omp_get_wtime() - t0;
@@ -632,6 +660,8 @@ std::size_t Engine::memory_bytes() const {
   b += bytes_of(pairs_.a) + bytes_of(pairs_.b) + bytes_of(pairs_.image) + bytes_of(pairs_.history) +
        bytes_of(pairs_.force) + bytes_of(pairs_.nxf) + bytes_of(pairs_.overlap) + bytes_of(pairs_.offset) +
        bytes_of(pairs_.entry) + bytes_of(pairs_.first) + bytes_of(pairs_.last);
+  for (const auto& per_thread : wall_contacts_)
+    for (const auto& c : per_thread) b += c.bytes();
   return b;
 }
 

@@ -11,6 +11,7 @@
 #include "engine/pair_kernel.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
+#include "engine/wall_kernel.hpp"
 #include "geometry/walls.hpp"
 #include "geometry/wedge.hpp"
 
@@ -115,6 +116,9 @@ class Engine {
   void forces_and_kick(double pair_dt, double wall_dt, double h, bool store);
   void forces_body(double pair_dt, double wall_dt, double h, bool store);
   void ensure_forces();
+  void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
+  // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
+  void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
   void advance(bool store_pair_results);
 
   Particles p_;
@@ -145,6 +149,8 @@ class Engine {
   RotZ rot_plus_, rot_minus_;
   PairKernel kernel_ = PairKernel::Scalar;
   PairKernelFn pair_fn_ = nullptr;
+  WallKernelFn wall_fn_ = nullptr;
+  std::vector<std::array<WallContacts, kMaxWalls>> wall_contacts_;  // per thread and wall (forces_body)
   double glued_omega_ = 0;
   double time_ = 0;
   long steps_ = 0;

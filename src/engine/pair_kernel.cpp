@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "engine/pair_kernel_impl.hpp"
+#include "engine/wall_kernel_impl.hpp"
 #if defined(__SSE2__)
 #include "core/simd_pack.hpp"
 #endif
@@ -16,13 +17,16 @@ namespace shz {
 void pair_forces_w1(const PairKernelArgs& g, long q0, long q1) {
   pair_kernel_detail::pair_forces<1, double>(g, q0, q1);
 }
+void wall_forces_w1(const WallKernelArgs& g) { wall_kernel_detail::wall_forces<1, double>(g); }
 
 #if defined(__SSE2__)
 void pair_forces_w2(const PairKernelArgs& g, long q0, long q1) {
   pair_kernel_detail::pair_forces<2, Pack<2>>(g, q0, q1);
 }
+void wall_forces_w2(const WallKernelArgs& g) { wall_kernel_detail::wall_forces<2, Pack<2>>(g); }
 #else
 void pair_forces_w2(const PairKernelArgs&, long, long) { throw std::logic_error("pair kernel sse2: not built"); }
+void wall_forces_w2(const WallKernelArgs&) { throw std::logic_error("wall kernel sse2: not built"); }
 #endif
 
 bool pair_forces_w2_built() {
