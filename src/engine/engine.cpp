@@ -51,29 +51,6 @@ inline bool wall_rotates(const WallSet& ws, int wi, const Vec3& point) {
   return ws.cylinders[wi - nf].omega != 0.0;
 }
 
-// Conservative pre-check: false only if the sphere certainly does not touch
-// cylinder c (r2 = x^2 + y^2 of its centre), so the square root and the full
-// touch() can be skipped for the bulk. The relative margin 1e-9 is far above
-// the rounding of touch()'s own arithmetic, so no contact is ever missed and
-// touch() decides every case that passes.
-inline bool cylinder_may_touch(const AxialCylinder& c, double r2, double R) {
-  if (c.contain_inside) {
-    const double lim = c.radius - R;
-    return !(lim > 1e-6 * c.radius && r2 < lim * lim * (1 - 1e-9));
-  }
-  const double lim = c.radius + R;
-  return !(lim > 0 && r2 > lim * lim * (1 + 1e-9));
-}
-
-// Contact of a sphere (centre x, r2 = x^2 + y^2, radius R) with wall wi of ws,
-// floors first (nf of them), then cylinders; xi <= 0 when apart. The one
-// place the particle loop and Engine::wall_seconds_per_step find wall contacts.
-inline WallTouch touch_wall(const WallSet& ws, int nf, int wi, const Vec3& x, double r2, double R) {
-  if (wi < nf) return ws.floors[wi].touch(x, R);
-  if (cylinder_may_touch(ws.cylinders[wi - nf], r2, R)) return ws.cylinders[wi - nf].touch(x, R);
-  return WallTouch{};
-}
-
 }  // namespace
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)

@@ -10,7 +10,8 @@
 
 // The baseline widths: plain doubles (W = 1) and SSE2 packs (W = 2, part of
 // every x86-64 CPU); the wider ones live in pair_kernel_avx2.cpp and
-// pair_kernel_avx512.cpp. This file also picks one at run time.
+// pair_kernel_avx512.cpp. The same holds for the wall kernel (wall_forces_w*,
+// engine/wall_kernel.hpp). This file also picks a pair kernel at run time.
 
 namespace shz {
 

@@ -1,4 +1,5 @@
-// The pair loop on 8-lane packs (engine/pair_kernel_impl.hpp). CMake compiles
+// The pair loop and the wall kernel on 8-lane packs (engine/pair_kernel_impl.hpp,
+// engine/wall_kernel_impl.hpp). CMake compiles
 // this file alone with the avx512 instruction set and -ffp-contract=off; the
 // engine calls it only where the CPU supports it (pair_kernel.cpp).
 #include <stdexcept>
