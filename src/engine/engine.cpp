@@ -66,6 +66,7 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
 void Engine::ensure_thread_scratch() {
   const std::size_t nth = static_cast<std::size_t>(omp_get_max_threads());
   if (wall_contacts_.size() < nth) wall_contacts_.resize(nth);
+  if (drift_max_d2_.size() < nth) drift_max_d2_.resize(nth);
 }
 
 void Engine::wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const {
@@ -98,7 +99,24 @@ void Engine::ensure_forces() {
   have_forces_ = true;
 }
 
-void Engine::advance(bool store) {
+double Engine::kick_and_drift(long i, double dt, double h, const RotZ& spin) {
+  const std::uint8_t m = p_.motion[i];
+  if (m == kFree) {
+    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
+    p_.x[i] += dt * p_.v[i];
+  } else if (m == kGluedRot) {
+    p_.x[i] = spin(p_.x[i]);
+    p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
+    p_.w[i] = {0, 0, glued_omega_};
+  }
+  // Used: now the accumulators of the pair loop's scatter (forces_body).
+  p_.f[i] = Vec3{};
+  p_.t[i] = Vec3{};
+  return norm2(p_.x[i] - x_ref_[i]);
+}
+
+void Engine::advance(bool store, bool drift_next) {
   ensure_forces();
   const double dt = cfg_.dt;
   const double h = 0.5 * dt;
@@ -109,32 +127,35 @@ void Engine::advance(bool store) {
   ensure_thread_scratch();
   const double c0 = omp_get_wtime();
   double c1 = c0;
-  // One parallel region per step unless the list must be rebuilt: drift, then
-  // (all threads see the reduced displacement after the loop's barrier)
-  // either the forces right away or, outside the region, rebuild + forces.
+  const bool drifted = drifted_;
+  if (drifted) {
+    // The last particle loop drifted already: its displacements.
+    for (double d2 : drift_max_d2_) max_d2 = std::max(max_d2, d2);
+    drifted_ = false;
+  }
+  // Every thread of the team writes its own (forces_body).
+  if (drift_next) std::fill(drift_max_d2_.begin(), drift_max_d2_.end(), 0.0);
+  if (drifted) {
+    if (!(max_d2 > half_skin2 || need_rebuild_)) {
 #pragma omp parallel
-  {
-#pragma omp for schedule(static) reduction(max : max_d2)
-    for (long i = 0; i < n; ++i) {
-      const std::uint8_t m = p_.motion[i];
-      if (m == kFree) {
-        p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
-        p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
-        p_.x[i] += dt * p_.v[i];
-      } else if (m == kGluedRot) {
-        p_.x[i] = spin(p_.x[i]);
-        p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
-        p_.w[i] = {0, 0, glued_omega_};
-      }
-      // Used: now the accumulators of the pair loop's scatter (forces_body).
-      p_.f[i] = Vec3{};
-      p_.t[i] = Vec3{};
-      const double d2 = norm2(p_.x[i] - x_ref_[i]);
-      if (d2 > max_d2) max_d2 = d2;
+      forces_body(dt, dt, h, store, drift_next);
     }
+  } else {
+    // One parallel region per step unless the list must be rebuilt: drift,
+    // then (all threads see the reduced displacement after the loop's
+    // barrier) either the forces right away or, outside the region, rebuild
+    // + forces.
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) reduction(max : max_d2)
+      for (long i = 0; i < n; ++i) {
+        const double d2 = kick_and_drift(i, dt, h, spin);
+        if (d2 > max_d2) max_d2 = d2;
+      }
 #pragma omp master
-    c1 = omp_get_wtime();
-    if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store);
+      c1 = omp_get_wtime();
+      if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store, drift_next);
+    }
   }
   phase_.drift += c1 - c0;
   ++phase_.steps;
@@ -143,7 +164,7 @@ void Engine::advance(bool store) {
     rebuild();
     const double r1 = omp_get_wtime();
     phase_.neighbour += r1 - r0;
-    forces_and_kick(dt, dt, h, store);
+    forces_and_kick(dt, dt, h, store, drift_next);
     const double r2 = omp_get_wtime();
     phase_.pairs += pairs_done_clock_ - r1;
     phase_.particles += r2 - pairs_done_clock_;
@@ -154,6 +175,7 @@ void Engine::advance(bool store) {
     split_pairs_.update(static_cast<long>(pairs_.size()));
     split_particles_.update(static_cast<long>(p_.size()));
   }
+  drifted_ = drift_next;
   ++steps_;
   time_ = static_cast<double>(steps_) * dt;
 }
@@ -405,7 +427,7 @@ void Engine::LoopSplit::update(long total) {
   cut.swap(next);
 }
 
-void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store) {
+void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
   const long n = static_cast<long>(p_.size());
   ensure_thread_scratch();
 #pragma omp parallel
@@ -416,13 +438,13 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
       p_.f[i] = Vec3{};
       p_.t[i] = Vec3{};
     }
-    forces_body(pair_dt, wall_dt, h, store);
+    forces_body(pair_dt, wall_dt, h, store, drift_next);
   }
   split_pairs_.update(static_cast<long>(pairs_.size()));
   split_particles_.update(static_cast<long>(p_.size()));
 }
 
-void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
+void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
   const long np = static_cast<long>(pairs_.size());
   const long n = static_cast<long>(p_.size());
   const int nw = walls_.count();
@@ -500,6 +522,9 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
   std::array<WallContacts, kMaxWalls>& wc = wall_contacts_[tid];
   wall_contacts(p0, p1, wall_dt, wc);
   std::array<long, kMaxWalls> next{};  // per wall: its next contact
+  // With drift_next: the next step's drift, and its largest displacement.
+  const RotZ spin = drift_next ? RotZ::angle(glued_omega_ * cfg_.dt) : RotZ{};
+  double local_max_d2 = 0;
   // Per particle: gather (fixed order), walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
   // parallel region, whose end is one.
@@ -571,7 +596,9 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store) {
       p_.t[i] = t;
     }
     disk_torque_[i] = disk_tz;
+    if (drift_next) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
   }
+  if (drift_next) drift_max_d2_[tid] = local_max_d2;
   if (tn > 1) split_particles_.busy[tid] = omp_get_wtime() - clock0;
 }
 

@@ -65,8 +65,12 @@ class Engine {
   // reads them (one thread: every pair; see PairKernelArgs::store_results):
   // that saves 48 B of stores per touching pair and step, and changes no bit
   // of the trajectory.
-  void step() { advance(true); }
-  void run(long n) { for (long k = 0; k < n; ++k) advance(k + 1 == n); }
+  // Within run(n) the steps before the last also do the next step's first
+  // half kick and drift in their particle loop (one pass over the particles
+  // and one barrier less per step, the same operations on every particle),
+  // so between them the particles' x and v are not at a whole step.
+  void step() { advance(true, false); }
+  void run(long n) { for (long k = 0; k < n; ++k) advance(k + 1 == n, k + 1 < n); }
 
   // Driver controls.
   WallSet& walls() { return walls_; }
@@ -113,13 +117,18 @@ class Engine {
   // forces_body is its content, to be called by every thread of a team as the
   // last work of the region (its last loop has no barrier of its own).
   // store: write every pair's force and nxf (PairKernelArgs::store_results).
-  void forces_and_kick(double pair_dt, double wall_dt, double h, bool store);
-  void forces_body(double pair_dt, double wall_dt, double h, bool store);
+  // drift_next: also the next step's first half kick and drift (run()).
+  void forces_and_kick(double pair_dt, double wall_dt, double h, bool store, bool drift_next = false);
+  void forces_body(double pair_dt, double wall_dt, double h, bool store, bool drift_next = false);
+  // The first half kick and drift of particle i (step()'s drift loop, and
+  // the particle loop with drift_next); returns its squared displacement
+  // since the last rebuild.
+  double kick_and_drift(long i, double dt, double h, const RotZ& spin);
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
   // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
   void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
-  void advance(bool store_pair_results);
+  void advance(bool store_pair_results, bool drift_next);
 
   Particles p_;
   WallSet walls_;
@@ -156,6 +165,11 @@ class Engine {
   long steps_ = 0;
   long rebuilds_ = 0;
   bool need_rebuild_ = true;
+  // The last particle loop also drifted (drift_next): the next advance()
+  // starts at its forces; drift_max_d2_[thread] is its largest squared
+  // displacement since the last rebuild.
+  bool drifted_ = false;
+  std::vector<double> drift_max_d2_;
   bool have_forces_ = false;
 
 };

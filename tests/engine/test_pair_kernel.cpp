@@ -97,11 +97,12 @@ TEST(PairKernel, ThreadCountsGiveTheSameBits) {
 }
 
 // Engine::run(n) skips storing per-pair force and n x f_t on its first n-1
-// steps where no gather reads them. That must change no bit: the same state,
-// and after the run the same per-pair results, as n single steps (which store
-// every step), on one thread and on three (where the gathered particles'
-// pairs must still be stored on every step).
-TEST(PairKernel, SkippingUnreadPairResultsChangesNoBit) {
+// steps where no gather reads them, and fuses the next step's drift into
+// their particle loops. That must change no bit: the same state, and after
+// the run the same per-pair results, as n single steps (which store every
+// step and drift in a loop of their own), on one thread and on three (where
+// the gathered particles' pairs must still be stored on every step).
+TEST(PairKernel, RunOfStepsGivesTheBitsOfSingleSteps) {
   const int saved = omp_get_max_threads();
   for (int threads : {1, 3}) {
     omp_set_num_threads(threads);
