@@ -143,6 +143,19 @@ struct Pack {
     y = gather(base + 1, i3);
     z = gather(base + 2, i3);
   }
+  // table[idx[l]] per lane for a table of at most W entries: a register
+  // permute with AVX-512, a gather otherwise.
+  static Pack lookup(const double* table, const Index& idx) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      // The masked forms with every lane on: the plain ones' undefined
+      // operands trip GCC 12's -Wmaybe-uninitialized.
+      const __m512i i64 = _mm512_maskz_cvtepi32_epi64((__mmask8)0xFF, (__m256i)idx);
+      return Pack((V)_mm512_maskz_permutexvar_pd((__mmask8)0xFF, i64, _mm512_loadu_pd(table)));
+#endif
+    }
+    return gather(table, idx);
+  }
   static Pack from_bytes(const std::int8_t* p) {
     typename ByteVector<W>::type b;
     std::memcpy(&b, p, sizeof b);

@@ -99,7 +99,8 @@ void Engine::ensure_forces() {
   have_forces_ = true;
 }
 
-double Engine::kick_and_drift(long i, double dt, double h, const RotZ& spin) {
+// Inlined into both loops (out of line it was a call per particle).
+[[gnu::always_inline]] inline double Engine::kick_and_drift(long i, double dt, double h, const RotZ& spin) {
   const std::uint8_t m = p_.motion[i];
   if (m == kFree) {
     p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];

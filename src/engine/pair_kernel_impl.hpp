@@ -124,17 +124,30 @@ struct PackedPairs {
     mo.wa = at(g.w, ia);
     mo.vb = turned(at(g.v, ib));
     mo.wb = turned(at(g.w, ib));
+    mo.pp = params(g, a, b);
+    return mo;
+  }
+  // The pair parameters of the lanes' species pairs.
+  static PairParamsLanes<T> params(const PairKernelArgs& g, const Index& a, const Index& b) {
     static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
     const double* t = &g.table[0].E_star;
-    if (g.n_species == 1) {
-      mo.pp = {T(t[0]), T(t[1]), T(t[2]), T(t[3]), T(t[4])};
-    } else {
-      const Index sp = T::gather(g.species, a) * g.n_species + T::gather(g.species, b);
-      const Index s5 = sp * 5;
-      mo.pp = {T::gather(t, s5), T::gather(t + 1, s5), T::gather(t + 2, s5), T::gather(t + 3, s5),
-               T::gather(t + 4, s5)};
+    if (g.n_species == 1) return {T(t[0]), T(t[1]), T(t[2]), T(t[3]), T(t[4])};
+    const Index sp = T::gather(g.species, a) * g.n_species + T::gather(g.species, b);
+    const int entries = g.n_species * g.n_species;
+    if (entries <= W) {
+      // A small table (two species: 4 entries) is read by register permutes.
+      alignas(64) double f[5][W] = {};
+      for (int e = 0; e < entries; ++e) {
+        f[0][e] = g.table[e].E_star;
+        f[1][e] = g.table[e].G_star;
+        f[2][e] = g.table[e].mu;
+        f[3][e] = g.table[e].A_n;
+        f[4][e] = g.table[e].A_t;
+      }
+      return {T::lookup(f[0], sp), T::lookup(f[1], sp), T::lookup(f[2], sp), T::lookup(f[3], sp), T::lookup(f[4], sp)};
     }
-    return mo;
+    const Index s5 = sp * 5;
+    return {T::gather(t, s5), T::gather(t + 1, s5), T::gather(t + 2, s5), T::gather(t + 3, s5), T::gather(t + 4, s5)};
   }
 };
 
