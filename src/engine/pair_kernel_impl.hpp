@@ -20,6 +20,7 @@
 
 #include "contact/contact_law.hpp"
 #include "engine/pair_kernel.hpp"
+#include "engine/param_lanes.hpp"
 
 namespace shz {
 namespace pair_kernel_detail {
@@ -29,11 +30,6 @@ template <int W, int F>
 struct Lanes {
   alignas(64) double v[F][W];
   template <class T> void put3(int f, const TVec3<T>& x) { x.x.store(v[f]); x.y.store(v[f + 1]); x.z.store(v[f + 2]); }
-};
-
-template <class T>
-struct PairParamsLanes {
-  T E_star, G_star, mu, A_n, A_t;
 };
 
 // The particles' data of W pairs, as the contact law takes them: b's
@@ -99,10 +95,6 @@ struct PackedPairs {
     c = select(plus, T(g.rot_plus.c), T(g.rot_minus.c));
     s = select(plus, T(g.rot_plus.s), T(g.rot_minus.s));
   }
-  TVec3<T> at(const Vec3* base, const Index& i3) const {
-    const double* d = &base[0].x;
-    return {T::gather(d, i3), T::gather(d + 1, i3), T::gather(d + 2, i3)};
-  }
   // As RotZ::operator() computes it, for image lanes; the rest unchanged.
   TVec3<T> turned(const TVec3<T>& u) const {
     const TVec3<T> r{c * u.x - s * u.y, s * u.x + c * u.y, u.z};
@@ -116,38 +108,17 @@ struct PackedPairs {
     T::gather_xyz(&base[0].x, idx, u.x, u.y, u.z);
     return u;
   }
-  // The lanes' motion (ia, ib: the lanes' a and b in memory); history not
-  // filled (the caller has it).
-  PairMotion<T> motion(const PairKernelArgs& g, const std::int32_t* ia, const std::int32_t* ib) const {
+  // The lanes' motion (ia, ib: the lanes' a and b in memory; pp: the pair
+  // parameters by species pair); history not filled (the caller has it).
+  PairMotion<T> motion(const PairKernelArgs& g, const std::int32_t* ia, const std::int32_t* ib,
+                       const ParamLookup<W, T>& pp) const {
     PairMotion<T> mo;
     mo.va = at(g.v, ia);
     mo.wa = at(g.w, ia);
     mo.vb = turned(at(g.v, ib));
     mo.wb = turned(at(g.w, ib));
-    mo.pp = params(g, a, b);
+    mo.pp = pp.single() ? pp.broadcast() : pp(T::gather(g.species, a) * g.n_species + T::gather(g.species, b));
     return mo;
-  }
-  // The pair parameters of the lanes' species pairs.
-  static PairParamsLanes<T> params(const PairKernelArgs& g, const Index& a, const Index& b) {
-    static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
-    const double* t = &g.table[0].E_star;
-    if (g.n_species == 1) return {T(t[0]), T(t[1]), T(t[2]), T(t[3]), T(t[4])};
-    const Index sp = T::gather(g.species, a) * g.n_species + T::gather(g.species, b);
-    const int entries = g.n_species * g.n_species;
-    if (entries <= W) {
-      // A small table (two species: 4 entries) is read by register permutes.
-      alignas(64) double f[5][W] = {};
-      for (int e = 0; e < entries; ++e) {
-        f[0][e] = g.table[e].E_star;
-        f[1][e] = g.table[e].G_star;
-        f[2][e] = g.table[e].mu;
-        f[3][e] = g.table[e].A_n;
-        f[4][e] = g.table[e].A_t;
-      }
-      return {T::lookup(f[0], sp), T::lookup(f[1], sp), T::lookup(f[2], sp), T::lookup(f[3], sp), T::lookup(f[4], sp)};
-    }
-    const Index s5 = sp * 5;
-    return {T::gather(t, s5), T::gather(t + 1, s5), T::gather(t + 2, s5), T::gather(t + 3, s5), T::gather(t + 4, s5)};
   }
 };
 
@@ -232,13 +203,20 @@ struct TouchingQueue {
   alignas(64) double v[kFields][kCap];
   alignas(64) std::int32_t q[kCap], a[kCap], b[kCap];
   int n = 0;
+  void copy(int to, int from) {
+    for (int f = 0; f < kFields; ++f) v[f][to] = v[f][from];
+    q[to] = q[from];
+    a[to] = a[from];
+    b[to] = b[from];
+  }
 };
 
 // The contact law on queue entries [0, count) (count: a multiple of W; real
 // entries end at `real`, those past it repeat the last one), results written
 // back lane by lane in pair order; then entries [count, n) move to the front.
 template <int W, class T>
-void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& tq, int count, int real) {
+void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp,
+                  int count, int real) {
   using Q = TouchingQueue<W>;
   enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
   Lanes<W, kOut> out;
@@ -250,7 +228,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     sep.dist = T::load(tq.v[Q::DIST] + t);
     sep.xi = T::load(tq.v[Q::XI] + t);
     const T Ra = T::load(tq.v[Q::RA] + t), Rb = T::load(tq.v[Q::RB] + t);
-    PairMotion<T> mo = lanes.motion(g, tq.a + t, tq.b + t);
+    PairMotion<T> mo = lanes.motion(g, tq.a + t, tq.b + t, pp);
     mo.history = {T::load(tq.v[Q::HX] + t), T::load(tq.v[Q::HY] + t), T::load(tq.v[Q::HZ] + t)};
     const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
     const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
@@ -265,12 +243,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     }
   }
   const int rest = tq.n - count;
-  for (int r = 0; r < rest; ++r) {
-    for (int f = 0; f < Q::kFields; ++f) tq.v[f][r] = tq.v[f][count + r];
-    tq.q[r] = tq.q[count + r];
-    tq.a[r] = tq.a[count + r];
-    tq.b[r] = tq.b[count + r];
-  }
+  for (int r = 0; r < rest; ++r) tq.copy(r, count + r);
   tq.n = std::max(rest, 0);
 }
 
@@ -282,6 +255,7 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
   using Index = typename T::Index;
   using Q = TouchingQueue<W>;
   Q tq;
+  const ParamLookup<W, T> pp(g.table, g.n_species * g.n_species);
   const T zero(0.0);
   alignas(64) static constexpr std::int32_t kLanes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
   const Index lane_index = T::load_index(kLanes);
@@ -332,9 +306,9 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     if (m == W) {
       T::load_xyz(&g.history[qb].x, h.x, h.y, h.z);
     } else {
-      std::int32_t h3[W];
-      for (int l = 0; l < W; ++l) h3[l] = static_cast<std::int32_t>(3 * (qb + std::min(l, m - 1)));
-      h = lanes.at(g.history, T::load_index(h3));
+      std::int32_t hq[W];
+      for (int l = 0; l < W; ++l) hq[l] = static_cast<std::int32_t>(qb + std::min(l, m - 1));
+      h = lanes.at(g.history, hq);
     }
     h.x.compress_store(tq.v[Q::HX] + n, touch);
     h.y.compress_store(tq.v[Q::HY] + n, touch);
@@ -343,18 +317,13 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     T::compress_store(tq.a + n, touch, ia);
     T::compress_store(tq.b + n, touch, ib);
     tq.n = n + __builtin_popcount(touch);
-    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, q1, tq, tq.n / W * W, tq.n);
+    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, q1, tq, pp, tq.n / W * W, tq.n);
   }
   if (tq.n == 0) return;
   // The last pack: entries past the queue's end repeat its last one.
   const int real = tq.n, padded = (real + W - 1) / W * W;
-  for (int e = real; e < padded; ++e) {
-    for (int f = 0; f < Q::kFields; ++f) tq.v[f][e] = tq.v[f][real - 1];
-    tq.q[e] = tq.q[real - 1];
-    tq.a[e] = tq.a[real - 1];
-    tq.b[e] = tq.b[real - 1];
-  }
-  law_on_queue<W, T>(g, q0, q1, tq, padded, real);
+  for (int e = real; e < padded; ++e) tq.copy(e, real - 1);
+  law_on_queue<W, T>(g, q0, q1, tq, pp, padded, real);
 }
 
 template <int W, class T>

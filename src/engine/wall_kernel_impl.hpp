@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "contact/contact_law.hpp"
+#include "engine/param_lanes.hpp"
 #include "engine/particles.hpp"
 #include "engine/wall_kernel.hpp"
 
@@ -78,11 +79,6 @@ inline TouchLanes<T> wall_touch(const WallSet& ws, int wall, const TVec3<T>& x, 
   return t;
 }
 
-template <class T>
-struct ParamLanes {
-  T E_star, G_star, mu, A_n, A_t;
-};
-
 template <int W, class T>
 void wall_forces(const WallKernelArgs& g) {
   using C = WallContacts;
@@ -121,8 +117,10 @@ void wall_forces(const WallKernelArgs& g) {
   for (auto& f : o.out)
     if (static_cast<long>(f.size()) < padded) f.resize(padded + padded / 4 + C::kPad);
   // The contact law on the listed ones, as wall_contact computes it.
-  const double* t = &g.table[0].E_star;
-  static_assert(sizeof(PairParams) == 5 * sizeof(double), "PairParams: five doubles, gathered by field");
+  [[maybe_unused]] const auto params = [&] {
+    if constexpr (std::is_same_v<T, double>) return 0;
+    else return ParamLookup<W, T>(g.table, g.n_species);
+  }();
   for (long e = 0; e < n; e += W) {
     const std::int32_t* idx = list + e;
     const TVec3<T> x = gather3<T>(g.x, idx);
@@ -138,14 +136,8 @@ void wall_forces(const WallKernelArgs& g) {
     if constexpr (std::is_same_v<T, double>) {
       c = contact_force(k, g.table[g.species[*idx]], h, g.dt);
     } else {
-      ParamLanes<T> pp;
-      if (g.n_species == 1) {
-        pp = {T(t[0]), T(t[1]), T(t[2]), T(t[3]), T(t[4])};
-      } else {
-        const typename T::Index s5 = T::gather(g.species, T::load_index(idx)) * 5;
-        pp = {T::gather(t, s5), T::gather(t + 1, s5), T::gather(t + 2, s5), T::gather(t + 3, s5),
-              T::gather(t + 4, s5)};
-      }
+      const PairParamsLanes<T> pp =
+          params.single() ? params.broadcast() : params(T::gather(g.species, T::load_index(idx)));
       c = contact_force(k, pp, h, g.dt);
     }
     const TVec3<T> torque = (-R) * cross(wt.n, c.f_t);
