@@ -25,13 +25,6 @@
 namespace shz {
 namespace pair_kernel_detail {
 
-// W values per field, lane l of field f at [f][l] (packs only).
-template <int W, int F>
-struct Lanes {
-  alignas(64) double v[F][W];
-  template <class T> void put3(int f, const TVec3<T>& x) { x.x.store(v[f]); x.y.store(v[f + 1]); x.z.store(v[f + 2]); }
-};
-
 // The particles' data of W pairs, as the contact law takes them: b's
 // vectors already turned through the pair's wedge image.
 template <class T>
@@ -214,14 +207,18 @@ struct TouchingQueue {
 // The contact law on queue entries [0, count) (count: a multiple of W; real
 // entries end at `real`, those past it repeat the last one), results written
 // back lane by lane in pair order; then entries [count, n) move to the front.
+// The law runs on every pack first and the scalar write-back follows in a
+// loop of its own: interleaved, each pack's write-back waited for its law's
+// chain of square roots and divisions and filled the reorder window, so the
+// next pack's law could not start meanwhile.
 template <int W, class T>
 void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp,
                   int count, int real) {
   using Q = TouchingQueue<W>;
   enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
-  Lanes<W, kOut> out;
+  static_assert(Q::kCap % W == 0, "queue capacity: whole packs");
+  alignas(64) double out[kOut][Q::kCap];
   for (int t = 0; t < count; t += W) {
-    const int m = std::min(W, real - t);
     const PackedPairs<W, T> lanes(g, T::load_index(tq.a + t), T::load_index(tq.b + t), T::load(tq.v[Q::IMG] + t));
     TSeparation<T> sep;
     sep.d = {T::load(tq.v[Q::DX] + t), T::load(tq.v[Q::DY] + t), T::load(tq.v[Q::DZ] + t)};
@@ -232,16 +229,15 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     mo.history = {T::load(tq.v[Q::HX] + t), T::load(tq.v[Q::HY] + t), T::load(tq.v[Q::HZ] + t)};
     const TContactKinematics<T> kin = sphere_kinematics(sep, mo.va, mo.wa, Ra, mo.vb, mo.wb, Rb);
     const TContactForce<T> c = contact_force(kin, mo.pp, mo.history, g.dt);
-    out.put3(FO, c.force);
-    out.put3(NX, cross(kin.n, c.f_t));
-    out.put3(HI, c.history);
-    for (int l = 0; l < m; ++l) {
-      const int e = t + l;
-      store_touching(g, q0, q1, tq.q[e], tq.v[Q::XI][e], out.v[FO][l], out.v[FO + 1][l], out.v[FO + 2][l],
-                     out.v[NX][l], out.v[NX + 1][l], out.v[NX + 2][l], out.v[HI][l], out.v[HI + 1][l],
-                     out.v[HI + 2][l], tq.v[Q::RA][e], tq.v[Q::RB][e]);
-    }
+    const TVec3<T> nxf = cross(kin.n, c.f_t);
+    c.force.x.store(out[FO] + t); c.force.y.store(out[FO + 1] + t); c.force.z.store(out[FO + 2] + t);
+    nxf.x.store(out[NX] + t); nxf.y.store(out[NX + 1] + t); nxf.z.store(out[NX + 2] + t);
+    c.history.x.store(out[HI] + t); c.history.y.store(out[HI + 1] + t); c.history.z.store(out[HI + 2] + t);
   }
+  for (int e = 0; e < std::min(count, real); ++e)
+    store_touching(g, q0, q1, tq.q[e], tq.v[Q::XI][e], out[FO][e], out[FO + 1][e], out[FO + 2][e], out[NX][e],
+                   out[NX + 1][e], out[NX + 2][e], out[HI][e], out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e],
+                   tq.v[Q::RB][e]);
   const int rest = tq.n - count;
   for (int r = 0; r < rest; ++r) tq.copy(r, count + r);
   tq.n = std::max(rest, 0);
