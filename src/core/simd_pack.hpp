@@ -162,22 +162,29 @@ struct Pack {
     return Pack(__builtin_convertvector(b, V));
   }
 
-  // Lanes where a > b as bits (lane l is bit l; NaN compares false, as in
-  // scalar code).
-  static unsigned greater_bits(const Pack& a, const Pack& b) {
+  // Lanes where a > b (a >= b) as bits (lane l is bit l; NaN compares
+  // false, as in scalar code).
+  static unsigned greater_bits(const Pack& a, const Pack& b) { return compare_bits<_CMP_GT_OQ>(a, b); }
+  static unsigned greater_equal_bits(const Pack& a, const Pack& b) { return compare_bits<_CMP_GE_OQ>(a, b); }
+  template <int kCmp>
+  static unsigned compare_bits(const Pack& a, const Pack& b) {
+    static_assert(kCmp == _CMP_GT_OQ || kCmp == _CMP_GE_OQ, "greater or greater-equal");
     if constexpr (W == 8) {
 #if defined(__AVX512F__)
-      return _mm512_cmp_pd_mask((__m512d)a.v, (__m512d)b.v, _CMP_GT_OQ);
+      return _mm512_cmp_pd_mask((__m512d)a.v, (__m512d)b.v, kCmp);
 #endif
     } else if constexpr (W == 4) {
 #if defined(__AVX__)
-      return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd((__m256d)a.v, (__m256d)b.v, _CMP_GT_OQ)));
+      return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd((__m256d)a.v, (__m256d)b.v, kCmp)));
 #endif
     } else {
-      return static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd((__m128d)a.v, (__m128d)b.v)));
+      const __m128d c = kCmp == _CMP_GT_OQ ? _mm_cmpgt_pd((__m128d)a.v, (__m128d)b.v)
+                                           : _mm_cmpge_pd((__m128d)a.v, (__m128d)b.v);
+      return static_cast<unsigned>(_mm_movemask_pd(c));
     }
     unsigned bits = 0;
-    for (int l = 0; l < W; ++l) bits |= static_cast<unsigned>(a.v[l] > b.v[l]) << l;
+    for (int l = 0; l < W; ++l)
+      bits |= static_cast<unsigned>(kCmp == _CMP_GT_OQ ? a.v[l] > b.v[l] : a.v[l] >= b.v[l]) << l;
     return bits;
   }
   // The lanes whose bit is set, in lane order, to dst[0 .. popcount(bits));

@@ -117,20 +117,19 @@ struct PackedPairs {
 
 // Where a pair's results go: apart (xi, and zeros where the pair touched at
 // the last evaluation, see the invariant in PairList), or touching (the
-// contact law's results, and the scatter).
+// contact law's results, and the scatter; the caller stores xi).
+inline void clear_results(const PairKernelArgs& g, long p) {
+  g.force[p] = {};
+  g.nxf[p] = {};
+  g.history[p] = {};
+}
 inline void store_apart(const PairKernelArgs& g, long p, double xi) {
-  if (g.overlap[p] >= 0) {
-    g.force[p] = {};
-    g.nxf[p] = {};
-    g.history[p] = {};
-  }
+  if (g.overlap[p] >= 0) clear_results(g, p);
   g.overlap[p] = xi;
 }
 // f: force on a; nx: n x f_t; h: new history; ra, rb: the radii.
-inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, double xi, double fx, double fy,
-                           double fz, double nx, double ny, double nz, double hx, double hy, double hz, double Ra,
-                           double Rb) {
-  g.overlap[p] = xi;
+inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, double fx, double fy, double fz,
+                           double nx, double ny, double nz, double hx, double hy, double hz, double Ra, double Rb) {
   g.history[p] = {hx, hy, hz};
   if (g.scatter_force == nullptr) {
     g.force[p] = {fx, fy, fz};
@@ -179,7 +178,8 @@ inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
     const ContactKinematics kin = sphere_kinematics(sep, mo.va, mo.wa, in.Ra, mo.vb, mo.wb, in.Rb);
     const ContactForce c = contact_force(kin, mo.pp, mo.history, g.dt);
     const Vec3 nxf = cross(kin.n, c.f_t);
-    store_touching(g, q0, q1, q, sep.xi, c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z, c.history.x,
+    g.overlap[q] = sep.xi;
+    store_touching(g, q0, q1, q, c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z, c.history.x,
                    c.history.y, c.history.z, in.Ra, in.Rb);
   }
 }
@@ -235,7 +235,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     c.history.x.store(out[HI] + t); c.history.y.store(out[HI + 1] + t); c.history.z.store(out[HI + 2] + t);
   }
   for (int e = 0; e < std::min(count, real); ++e)
-    store_touching(g, q0, q1, tq.q[e], tq.v[Q::XI][e], out[FO][e], out[FO + 1][e], out[FO + 2][e], out[NX][e],
+    store_touching(g, q0, q1, tq.q[e], out[FO][e], out[FO + 1][e], out[FO + 2][e], out[NX][e],
                    out[NX + 1][e], out[NX + 2][e], out[HI][e], out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e],
                    tq.v[Q::RB][e]);
   const int rest = tq.n - count;
@@ -255,7 +255,6 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
   const T zero(0.0);
   alignas(64) static constexpr std::int32_t kLanes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
   const Index lane_index = T::load_index(kLanes);
-  alignas(64) double xi[W];
   for (long qb = q0; qb < q1; qb += W) {
     const int m = static_cast<int>(std::min<long>(W, q1 - qb));  // lanes past m repeat the last pair
     std::int32_t ta[W], tb[W];
@@ -281,11 +280,22 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
     const unsigned valid = (1u << m) - 1u;
     const unsigned touch = T::greater_bits(sep.xi, zero) & valid;
-    sep.xi.store(xi);
-    for (unsigned apart = ~touch & valid; apart != 0; apart &= apart - 1u) {
-      const int l = __builtin_ctz(apart);
-      store_apart(g, qb + l, xi[l]);
+    // Every lane's overlap, and the results cleared of the pairs that are
+    // apart now and touched at the last evaluation (overlap >= 0): rare, so
+    // a branch that is nearly always skipped, instead of one per apart pair.
+    unsigned ended = 0;
+    if (m == W) {
+      ended = ~touch & valid & T::greater_equal_bits(T::load(g.overlap + qb), zero);
+      sep.xi.store(g.overlap + qb);
+    } else {
+      alignas(64) double xi[W];
+      sep.xi.store(xi);
+      for (int l = 0; l < m; ++l) {
+        if (!((touch >> l) & 1u) && g.overlap[qb + l] >= 0) ended |= 1u << l;
+        g.overlap[qb + l] = xi[l];
+      }
     }
+    for (; ended != 0; ended &= ended - 1u) clear_results(g, qb + __builtin_ctz(ended));
     if (touch == 0) continue;
     const int n = tq.n;
     sep.d.x.compress_store(tq.v[Q::DX] + n, touch);
