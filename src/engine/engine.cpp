@@ -101,20 +101,27 @@ void Engine::ensure_forces() {
 
 // Inlined into both loops (out of line it was a call per particle).
 [[gnu::always_inline]] inline double Engine::kick_and_drift(long i, double dt, double h, const RotZ& spin) {
+  // Locals rather than re-reads of p_: the stores to f and t below may alias
+  // x as far as the compiler knows, and re-reading x just after storing it
+  // stalled on the store.
   const std::uint8_t m = p_.motion[i];
+  Vec3 x = p_.x[i];
   if (m == kFree) {
-    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    const Vec3 v = p_.v[i] + (h * p_.inv_mass[i]) * p_.f[i];
+    p_.v[i] = v;
     p_.w[i] += (h * p_.inv_inertia[i]) * p_.t[i];
-    p_.x[i] += dt * p_.v[i];
+    x += dt * v;
+    p_.x[i] = x;
   } else if (m == kGluedRot) {
-    p_.x[i] = spin(p_.x[i]);
-    p_.v[i] = rigid_rotation_velocity(glued_omega_, p_.x[i]);
+    x = spin(x);
+    p_.x[i] = x;
+    p_.v[i] = rigid_rotation_velocity(glued_omega_, x);
     p_.w[i] = {0, 0, glued_omega_};
   }
   // Used: now the accumulators of the pair loop's scatter (forces_body).
   p_.f[i] = Vec3{};
   p_.t[i] = Vec3{};
-  return norm2(p_.x[i] - x_ref_[i]);
+  return norm2(x - x_ref_[i]);
 }
 
 void Engine::advance(bool store, bool drift_next) {
@@ -585,10 +592,25 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
       wall_touch_[i] = now;
       f += p_.mass[i] * g;
       if (damp != 0) f -= (damp * p_.mass[i]) * v[i];
-      p_.f[i] = f;
-      p_.t[i] = t;
-      v[i] += (h * p_.inv_mass[i]) * f;
-      w[i] += (h * p_.inv_inertia[i]) * t;
+      const Vec3 dv = (h * p_.inv_mass[i]) * f, dw = (h * p_.inv_inertia[i]) * t;
+      const Vec3 vi = v[i] + dv, wi = w[i] + dw;
+      if (drift_next) {
+        // kick_and_drift, on the values in registers: the next step's half
+        // kick (the same f and t), the drift, the accumulators zeroed.
+        const Vec3 vn = vi + dv;
+        v[i] = vn;
+        w[i] = wi + dw;
+        const Vec3 xn = p_.x[i] + cfg_.dt * vn;
+        p_.x[i] = xn;
+        p_.f[i] = Vec3{};
+        p_.t[i] = Vec3{};
+        local_max_d2 = std::max(local_max_d2, norm2(xn - x_ref_[i]));
+      } else {
+        p_.f[i] = f;
+        p_.t[i] = t;
+        v[i] = vi;
+        w[i] = wi;
+      }
     } else {
       // Glued particles move rigidly; what the free ones push on them is the
       // load on the disk (rotating group) or on the still floor.
@@ -597,7 +619,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
       p_.t[i] = t;
     }
     disk_torque_[i] = disk_tz;
-    if (drift_next) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
+    if (drift_next && m != kFree) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
   }
   if (drift_next) drift_max_d2_[tid] = local_max_d2;
   if (tn > 1) split_particles_.busy[tid] = omp_get_wtime() - clock0;
