@@ -78,6 +78,7 @@ struct PackedPairs {
   using Index = typename T::Index;
   Index a, b;
   typename T::Mask straight;  // per lane: image == 0
+  bool any_image;             // some lane meets a through a wedge image
   T c, s;                     // per lane: the rotation that meets a (image lanes)
 
   // a, b: the lanes' particles; k: their images (-1, 0, +1) as doubles.
@@ -85,11 +86,15 @@ struct PackedPairs {
     const T zero(0.0);
     const auto plus = k > zero;
     straight = k == zero;
+    any_image = T::greater_bits(k * k, zero) != 0;
     c = select(plus, T(g.rot_plus.c), T(g.rot_minus.c));
     s = select(plus, T(g.rot_plus.s), T(g.rot_minus.s));
   }
-  // As RotZ::operator() computes it, for image lanes; the rest unchanged.
+  // As RotZ::operator() computes it, for image lanes; the rest unchanged
+  // (and no arithmetic at all for packs without image lanes: every pack of
+  // a full cell, most packs of a wedge).
   TVec3<T> turned(const TVec3<T>& u) const {
+    if (!any_image) return u;
     const TVec3<T> r{c * u.x - s * u.y, s * u.x + c * u.y, u.z};
     return {select(straight, u.x, r.x), select(straight, u.y, r.y), u.z};
   }
