@@ -132,9 +132,11 @@ inline void store_apart(const PairKernelArgs& g, long p, double xi) {
   if (g.overlap[p] >= 0) clear_results(g, p);
   g.overlap[p] = xi;
 }
-// f: force on a; nx: n x f_t; h: new history; ra, rb: the radii.
-inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, double fx, double fy, double fz,
-                           double nx, double ny, double nz, double hx, double hy, double hz, double Ra, double Rb) {
+// Pair p of particles a, b and image k; f: force on a; nx: n x f_t; h: new
+// history; ra, rb: the radii.
+inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, int a, int b, int k, double fx,
+                           double fy, double fz, double nx, double ny, double nz, double hx, double hy, double hz,
+                           double Ra, double Rb) {
   g.history[p] = {hx, hy, hz};
   if (g.scatter_force == nullptr) {
     g.force[p] = {fx, fy, fz};
@@ -143,7 +145,6 @@ inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, do
   }
   // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
   // back into its own frame when it meets a through a wedge image.
-  const int a = g.a[p], b = g.b[p], k = g.image[p];
   const bool to_a = g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1);
   const bool to_b = g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1);
   if (g.store_results || !(to_a && to_b)) {
@@ -184,8 +185,8 @@ inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
     const ContactForce c = contact_force(kin, mo.pp, mo.history, g.dt);
     const Vec3 nxf = cross(kin.n, c.f_t);
     g.overlap[q] = sep.xi;
-    store_touching(g, q0, q1, q, c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z, c.history.x,
-                   c.history.y, c.history.z, in.Ra, in.Rb);
+    store_touching(g, q0, q1, q, g.a[q], g.b[q], g.image[q], c.force.x, c.force.y, c.force.z, nxf.x, nxf.y,
+                   nxf.z, c.history.x, c.history.y, c.history.z, in.Ra, in.Rb);
   }
 }
 
@@ -240,9 +241,9 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     c.history.x.store(out[HI] + t); c.history.y.store(out[HI + 1] + t); c.history.z.store(out[HI + 2] + t);
   }
   for (int e = 0; e < std::min(count, real); ++e)
-    store_touching(g, q0, q1, tq.q[e], out[FO][e], out[FO + 1][e], out[FO + 2][e], out[NX][e],
-                   out[NX + 1][e], out[NX + 2][e], out[HI][e], out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e],
-                   tq.v[Q::RB][e]);
+    store_touching(g, q0, q1, tq.q[e], tq.a[e], tq.b[e], static_cast<int>(tq.v[Q::IMG][e]), out[FO][e],
+                   out[FO + 1][e], out[FO + 2][e], out[NX][e], out[NX + 1][e], out[NX + 2][e], out[HI][e],
+                   out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e], tq.v[Q::RB][e]);
   const int rest = tq.n - count;
   for (int r = 0; r < rest; ++r) tq.copy(r, count + r);
   tq.n = std::max(rest, 0);
