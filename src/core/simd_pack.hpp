@@ -44,7 +44,25 @@ struct Pack {
 
   Pack() = default;
   constexpr Pack(V x) : v(x) {}
-  Pack(double s) { for (int l = 0; l < W; ++l) v[l] = s; }  // broadcast
+  // Broadcast. With the instruction set's set1 where there is one: GCC 12
+  // compiles the element loop to W masked broadcasts, one per lane.
+  Pack(double s) {
+    if constexpr (W == 8) {
+#if defined(__AVX512F__)
+      v = (V)_mm512_set1_pd(s);
+      return;
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX__)
+      v = (V)_mm256_set1_pd(s);
+      return;
+#endif
+    } else {
+      v = (V)_mm_set1_pd(s);
+      return;
+    }
+    for (int l = 0; l < W; ++l) v[l] = s;
+  }
   static Pack load(const double* p) { Pack r; std::memcpy(&r.v, p, sizeof(V)); return r; }
   void store(double* p) const { std::memcpy(p, &v, sizeof(V)); }
 
