@@ -478,13 +478,14 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   Vec3* pf = p_.f.data();
   Vec3* pt = p_.t.data();
   // A thread's pair loop adds each pair's force and torques straight into
-  // the accumulators (p_.f, p_.t, +0 on entry) of the particles whose pairs
-  // all lie in its range (all of them on one thread). Pairs are visited in
+  // the accumulators (p_.f, p_.t, +0 on entry) of the particles whose first
+  // pair lies in its range (all of them on one thread); the pairs of such a
+  // particle in later threads' ranges store their results, and the
+  // particle loop adds them after the scattered part. Pairs are visited in
   // the order of q, which is the order of every particle's gather entries,
-  // so these sums are bit-identical to the gather that the particles with
-  // pairs in several threads' ranges get. (Pairs that are apart contribute
-  // exact zeros, skipping them changes no bit: an accumulator that starts at
-  // +0 never becomes -0.)
+  // so every sum is added in pair order, whatever the thread count. (Pairs
+  // that are apart contribute exact zeros, skipping them changes no bit: an
+  // accumulator that starts at +0 never becomes -0.)
   const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
   const std::int32_t* first = pairs_.first.data();
   const std::int32_t* last = pairs_.last.data();
@@ -538,17 +539,21 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   // parallel region, whose end is one.
   for (long i = p0; i < p1; ++i) {
     const double R = radius[i];
-    Vec3 f{}, t{};
-    // Scattered: its pairs lie in one thread's range (none: an empty gather).
-    bool scattered = first[i] <= last[i];
-    for (int k = 1; k < tn && scattered; ++k) scattered = !(first[i] < cut[k] && last[i] >= cut[k]);
-    if (scattered) {
-      f = pf[i];
-      t = pt[i];
-    } else {
+    // The range holding its first pair scattered those of its pairs that
+    // lie in it (none: +0); the pairs of later ranges follow, in pair order.
+    Vec3 f = pf[i], t = pt[i];
+    long later = np;  // the end of the range that holds the first pair
+    for (int k = 1; k < tn; ++k) {
+      if (cut[k] > first[i]) {
+        later = cut[k];
+        break;
+      }
+    }
+    if (last[i] >= later) {
       for (int e = offset[i]; e < offset[i + 1]; ++e) {
         const int code = entry[e];
         const int q = code >> 2;
+        if (q < later) continue;
         const Vec3 F = pforce[q];
         const Vec3 T = (-R) * pnxf[q];  // torque of pair q on this particle (own frame of the pair)
         if ((code & 2) == 0) {

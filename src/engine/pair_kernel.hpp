@@ -39,10 +39,11 @@ struct PairKernelArgs {
   RotZ rot_plus, rot_minus;  // wedge image +1 / -1
   double dt = 0;             // tangential spring increment
   // Scatter targets (force, torque per particle; added to) or null. With
-  // several threads only particles whose pairs all lie in this call's range
-  // [q0, q1) are scattered (first[i] >= q0 and last[i] < q1, arrays of
-  // PairList); the others are gathered later. scatter_all: every particle
-  // (one thread, the range is the whole list).
+  // several threads a particle is scattered by the range [q0, q1) that holds
+  // its first pair (first[i] >= q0, arrays of PairList): its sums begin in
+  // pair order there, and the pairs of later ranges are added by the gather
+  // after them, in pair order too. scatter_all: every particle (one thread,
+  // the range is the whole list).
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
   const std::int32_t* first = nullptr;

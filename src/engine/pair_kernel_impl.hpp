@@ -145,8 +145,8 @@ inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, in
   }
   // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
   // back into its own frame when it meets a through a wedge image.
-  const bool to_a = g.scatter_all || (g.first[a] >= q0 && g.last[a] < q1);
-  const bool to_b = g.scatter_all || (g.first[b] >= q0 && g.last[b] < q1);
+  const bool to_a = g.scatter_all || g.first[a] >= q0;
+  const bool to_b = g.scatter_all || g.first[b] >= q0;
   if (g.store_results || !(to_a && to_b)) {
     g.force[p] = {fx, fy, fz};
     g.nxf[p] = {nx, ny, nz};

@@ -30,9 +30,10 @@ struct PairList {
   // and b meets a through a wedge image (its force must be rotated back)
   std::vector<std::int32_t> offset, entry;
   // first and last pair of particle i (entries are in pair order); INT32_MAX
-  // and -1 for a particle without pairs. A thread whose pair range holds
-  // all of a particle's pairs adds them into its accumulators directly, in
-  // the gather's order (Engine::forces_body).
+  // and -1 for a particle without pairs. The thread whose pair range holds
+  // a particle's first pair adds that range's pairs of it into its
+  // accumulators directly, in the gather's order; the gather adds the rest
+  // (Engine::forces_body).
   std::vector<std::int32_t> first, last;
 
   std::size_t size() const { return a.size(); }
