@@ -516,7 +516,6 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   args.scatter_force = pf;
   args.scatter_torque = pt;
   args.first = first;
-  args.last = last;
   args.scatter_all = tn == 1;
   args.store_results = store;
   pair_fn_(args, q0, q1);

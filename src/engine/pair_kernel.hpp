@@ -47,7 +47,6 @@ struct PairKernelArgs {
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
   const std::int32_t* first = nullptr;
-  const std::int32_t* last = nullptr;
   bool scatter_all = false;
   // Whether force and nxf are written for every touching pair. When false
   // they are written only for pairs that are not scattered in full (the

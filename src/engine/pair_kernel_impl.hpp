@@ -132,11 +132,11 @@ inline void store_apart(const PairKernelArgs& g, long p, double xi) {
   if (g.overlap[p] >= 0) clear_results(g, p);
   g.overlap[p] = xi;
 }
-// Pair p of particles a, b and image k; f: force on a; nx: n x f_t; h: new
-// history; ra, rb: the radii.
-inline void store_touching(const PairKernelArgs& g, long q0, long q1, long p, int a, int b, int k, double fx,
-                           double fy, double fz, double nx, double ny, double nz, double hx, double hy, double hz,
-                           double Ra, double Rb) {
+// Pair p of particles a, b and image k, in the range that starts at q0;
+// f: force on a; nx: n x f_t; h: new history; ra, rb: the radii.
+inline void store_touching(const PairKernelArgs& g, long q0, long p, int a, int b, int k, double fx, double fy,
+                           double fz, double nx, double ny, double nz, double hx, double hy, double hz, double Ra,
+                           double Rb) {
   g.history[p] = {hx, hy, hz};
   if (g.scatter_force == nullptr) {
     g.force[p] = {fx, fy, fz};
@@ -185,8 +185,8 @@ inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
     const ContactForce c = contact_force(kin, mo.pp, mo.history, g.dt);
     const Vec3 nxf = cross(kin.n, c.f_t);
     g.overlap[q] = sep.xi;
-    store_touching(g, q0, q1, q, g.a[q], g.b[q], g.image[q], c.force.x, c.force.y, c.force.z, nxf.x, nxf.y,
-                   nxf.z, c.history.x, c.history.y, c.history.z, in.Ra, in.Rb);
+    store_touching(g, q0, q, g.a[q], g.b[q], g.image[q], c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z,
+                   c.history.x, c.history.y, c.history.z, in.Ra, in.Rb);
   }
 }
 
@@ -218,8 +218,8 @@ struct TouchingQueue {
 // chain of square roots and divisions and filled the reorder window, so the
 // next pack's law could not start meanwhile.
 template <int W, class T>
-void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp,
-                  int count, int real) {
+void law_on_queue(const PairKernelArgs& g, long q0, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp, int count,
+                  int real) {
   using Q = TouchingQueue<W>;
   enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
   static_assert(Q::kCap % W == 0, "queue capacity: whole packs");
@@ -241,7 +241,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, long q1, TouchingQueue<W>& t
     c.history.x.store(out[HI] + t); c.history.y.store(out[HI + 1] + t); c.history.z.store(out[HI + 2] + t);
   }
   for (int e = 0; e < std::min(count, real); ++e)
-    store_touching(g, q0, q1, tq.q[e], tq.a[e], tq.b[e], static_cast<int>(tq.v[Q::IMG][e]), out[FO][e],
+    store_touching(g, q0, tq.q[e], tq.a[e], tq.b[e], static_cast<int>(tq.v[Q::IMG][e]), out[FO][e],
                    out[FO + 1][e], out[FO + 2][e], out[NX][e], out[NX + 1][e], out[NX + 2][e], out[HI][e],
                    out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e], tq.v[Q::RB][e]);
   const int rest = tq.n - count;
@@ -286,22 +286,21 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     const TSeparation<T> sep = separation(in.xa, in.xb, in.Ra, in.Rb);
     const unsigned valid = (1u << m) - 1u;
     const unsigned touch = T::greater_bits(sep.xi, zero) & valid;
-    // Every lane's overlap, and the results cleared of the pairs that are
+    // Every lane's overlap, and store_apart's clearing of the pairs that are
     // apart now and touched at the last evaluation (overlap >= 0): rare, so
     // a branch that is nearly always skipped, instead of one per apart pair.
-    unsigned ended = 0;
     if (m == W) {
-      ended = ~touch & valid & T::greater_equal_bits(T::load(g.overlap + qb), zero);
+      unsigned ended = ~touch & valid & T::greater_equal_bits(T::load(g.overlap + qb), zero);
       sep.xi.store(g.overlap + qb);
+      for (; ended != 0; ended &= ended - 1u) clear_results(g, qb + __builtin_ctz(ended));
     } else {
       alignas(64) double xi[W];
       sep.xi.store(xi);
       for (int l = 0; l < m; ++l) {
-        if (!((touch >> l) & 1u) && g.overlap[qb + l] >= 0) ended |= 1u << l;
-        g.overlap[qb + l] = xi[l];
+        if ((touch >> l) & 1u) g.overlap[qb + l] = xi[l];
+        else store_apart(g, qb + l, xi[l]);
       }
     }
-    for (; ended != 0; ended &= ended - 1u) clear_results(g, qb + __builtin_ctz(ended));
     if (touch == 0) continue;
     const int n = tq.n;
     sep.d.x.compress_store(tq.v[Q::DX] + n, touch);
@@ -329,13 +328,13 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     T::compress_store(tq.a + n, touch, ia);
     T::compress_store(tq.b + n, touch, ib);
     tq.n = n + __builtin_popcount(touch);
-    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, q1, tq, pp, tq.n / W * W, tq.n);
+    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, tq, pp, tq.n / W * W, tq.n);
   }
   if (tq.n == 0) return;
   // The last pack: entries past the queue's end repeat its last one.
   const int real = tq.n, padded = (real + W - 1) / W * W;
   for (int e = real; e < padded; ++e) tq.copy(e, real - 1);
-  law_on_queue<W, T>(g, q0, q1, tq, pp, padded, real);
+  law_on_queue<W, T>(g, q0, tq, pp, padded, real);
 }
 
 template <int W, class T>
