@@ -508,6 +508,8 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   args.w = w;
   args.radius = radius;
   args.species = species;
+  args.n_particles = n;
+  args.prefetch = n >= cfg_.prefetch_from;
   args.table = table_.size() > 0 ? &table_.pair(0, 0) : nullptr;
   args.n_species = table_.size();
   args.rot_plus = rot_plus_;

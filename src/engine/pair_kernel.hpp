@@ -33,6 +33,8 @@ struct PairKernelArgs {
   const Vec3* w = nullptr;
   const double* radius = nullptr;
   const std::int32_t* species = nullptr;
+  long n_particles = 0;   // length of the particle arrays (bounds the prefetch)
+  bool prefetch = false;  // prefetch particles' data ahead of the loop (packed widths only)
   // pair parameters of species (i, j) at table[i * n_species + j]
   const PairParams* table = nullptr;
   int n_species = 0;

@@ -120,6 +120,35 @@ struct PackedPairs {
   }
 };
 
+// With PairKernelArgs::prefetch, the data of the particle this far ahead of
+// a pack's first a (in index order) are prefetched, once per pack. Why: the
+// pair list runs over particles in index order (Morton-sorted cells), and a
+// particle's x, v, w, radius and accumulators are first read, as b, by its
+// lowest-index neighbour, often hundreds of indices earlier. Once the
+// particles' data no longer fit in the last-level cache those first reads
+// wait for memory: the hardware prefetchers do not follow the gathers. 1024
+// particles of data (~130 B each) plus the pair list streamed meanwhile
+// (~180 B per particle) fill about a third of a 1 MiB L2; 512 and 2048
+// measured about the same at 200 000 particles, 8192 lost most of the gain.
+inline constexpr long kPrefetchAhead = 1024;
+// Always inlined: GCC 12 finds a function of nothing but prefetches free of
+// side effects and deletes its calls before it would inline it (the first
+// version of this compiled to no prefetch at all; objdump shows 8 now).
+template <int W>
+[[gnu::always_inline]] inline void prefetch_particle(const PairKernelArgs& g, long i) {
+  if (i >= g.n_particles) return;
+  __builtin_prefetch(&g.x[i]);
+  __builtin_prefetch(&g.v[i]);
+  __builtin_prefetch(&g.w[i]);
+  __builtin_prefetch(&g.radius[i]);
+  if (g.n_species > 1) __builtin_prefetch(&g.species[i]);
+  if (g.scatter_force != nullptr) {
+    __builtin_prefetch(&g.scatter_force[i], 1);
+    __builtin_prefetch(&g.scatter_torque[i], 1);
+    if (!g.scatter_all) __builtin_prefetch(&g.first[i]);
+  }
+}
+
 // Where a pair's results go: apart (xi, and zeros where the pair touched at
 // the last evaluation, see the invariant in PairList), or touching (the
 // contact law's results, and the scatter; the caller stores xi).
@@ -279,6 +308,7 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
       pb = tb;
       pk = tk;
     }
+    if (g.prefetch) prefetch_particle<W>(g, static_cast<long>(pa[0]) + kPrefetchAhead);
     const T k = T::from_bytes(pk);
     const Index ia = T::load_index(pa), ib = T::load_index(pb);
     const PackedPairs<W, T> lanes(g, ia, ib, k);
