@@ -22,6 +22,16 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
   return (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(ib);
 }
 
+// A grid item (particle or periodic image) as the candidate search reads it.
+struct BinnedItem {
+  Vec3 x;              // position (of the image, for an image)
+  double radius;
+  std::int64_t id;     // the particle's persistent id
+  std::int32_t j;      // the particle's index
+  std::int8_t image;   // 0, or the image's wedge turn (+1 / -1)
+  bool free;           // motion == Free
+};
+
 struct RebuildScratch {
   std::vector<std::int8_t> wrap, img;                // per particle; per image
   // Histories of the touching pairs, by particle a (index after this rebuild's
@@ -31,6 +41,10 @@ struct RebuildScratch {
   std::vector<std::int32_t> new_index;                // per particle: its index after the re-sort
   std::vector<std::int32_t> start, order, items, src, cell, fill;
   std::vector<Vec3> img_x;                           // periodic images near the wedge faces
+  // The grid's items in bin order (cell by cell), with what the candidate
+  // test reads of them: the cells of one stencil row are then one
+  // contiguous run of memory instead of scattered reads of 4 arrays.
+  std::vector<BinnedItem> binned;
   std::vector<std::vector<std::int32_t>> buf_a, buf_b;  // candidate pairs per thread
   std::vector<std::vector<std::int8_t>> buf_k;
 };
@@ -197,6 +211,8 @@ void Engine::rebuild() {
   // 1. Wrap into the wedge; everything vectorial turns with the particle.
   s.wrap.assign(n, 0);
   if (wedge_.periodic()) {
+    // Every particle on its own: the same bits on any number of threads.
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const int k = wedge_.wrap_count(p_.x[i]);
       if (k == 0) continue;
@@ -284,66 +300,80 @@ void Engine::rebuild() {
   s.buf_b.resize(nth);
   s.buf_k.resize(nth);
   const long ln = static_cast<long>(n);
+  const long n_items = static_cast<long>(s.items.size());
+  s.binned.resize(static_cast<std::size_t>(n_items));
   const std::int32_t* start = s.start.data();
   const std::int32_t* items = s.items.data();
-  const std::int32_t* src = s.src.data();
-  const std::int8_t* img = s.img.data();
-  const Vec3* img_x = s.img_x.data();
+  BinnedItem* binned = s.binned.data();
   const double skin = cfg_.skin;
 #pragma omp parallel num_threads(nth)
   {
+#pragma omp for schedule(static)
+    for (long t = 0; t < n_items; ++t) {
+      const int e = items[t];
+      const bool is_img = e >= ln;
+      const int j = is_img ? s.src[e - ln] : e;
+      binned[t] = {is_img ? s.img_x[e - ln] : p_.x[j], p_.radius[j], p_.id[j], j,
+                   is_img ? s.img[e - ln] : std::int8_t{0}, p_.motion[j] == kFree};
+    }
     const int tid = omp_get_thread_num();
     const int tn = omp_get_num_threads();
     const long lo = ln * tid / tn, hi = ln * (tid + 1) / tn;
-    auto& ba = s.buf_a[tid];
-    auto& bb = s.buf_b[tid];
-    auto& bk = s.buf_k[tid];
+    // Filled here and moved to s.buf_* at the end: the threads' vector
+    // headers share a cache line there, and every push_back writes its own.
+    std::vector<std::int32_t> ba, bb;
+    std::vector<std::int8_t> bk;
     // The last list's size is a good guess: candidates change little per rebuild.
     const std::size_t guess = pairs_.size() * 11 / (10 * static_cast<std::size_t>(tn)) + 16;
     ba.reserve(guess);
     bb.reserve(guess);
     bk.reserve(guess);
+    std::vector<int> sel;
     for (long i = lo; i < hi; ++i) {
       const Vec3 xi = p_.x[i];
       const double Ri = p_.radius[i];
       const bool free_i = p_.motion[i] == kFree;
       const std::int64_t id_i = p_.id[i];
       const int cx = g.cx(xi.x), cy = g.cy(xi.y), cz = g.cz(xi.z);
+      // Cells x-1, x, x+1 of a row are consecutive, so their items are one
+      // run, in the order of the cells and of their items.
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= g.nz) continue;
         for (int dy = -1; dy <= 1; ++dy) {
           const int y = cy + dy;
           if (y < 0 || y >= g.ny) continue;
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = cx + dx;
-            if (x < 0 || x >= g.nx) continue;
-            const int c = (z * g.ny + y) * g.nx + x;
-            for (int t = start[c]; t < start[c + 1]; ++t) {
-              const int e = items[t];
-              const bool is_img = e >= ln;
-              const int j = is_img ? src[e - ln] : e;
-              const int k = is_img ? img[e - ln] : 0;
-              if (k == 0) {
-                if (j <= i) continue;
-              } else if (j == i || id_i > p_.id[j]) {
-                continue;
-              }
-              if (!free_i && p_.motion[j] != kFree) continue;
-              const double rc = Ri + p_.radius[j] + skin;
-              const Vec3& xj = is_img ? img_x[e - ln] : p_.x[e];
-              if (norm2(xj - xi) > rc * rc) continue;
-              // a = smaller id (history frame), b = partner.
-              if (k == 0 && id_i > p_.id[j]) {
-                ba.push_back(j); bb.push_back(static_cast<std::int32_t>(i)); bk.push_back(0);
-              } else {
-                ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(j); bk.push_back(static_cast<std::int8_t>(k));
-              }
+          const int row = (z * g.ny + y) * g.nx;
+          const int t0 = start[row + x0], t1 = start[row + x1 + 1];
+          // The tests without branches, the passing items' positions kept
+          // in `sel`: about 1 candidate in 12 becomes a pair, so branching
+          // on each test mispredicted about once per candidate.
+          if (sel.size() < static_cast<std::size_t>(t1 - t0)) sel.resize(static_cast<std::size_t>(t1 - t0));
+          int m = 0;
+          for (int t = t0; t < t1; ++t) {
+            const BinnedItem& it = binned[t];
+            const double rc = Ri + it.radius + skin;
+            const bool near = !(norm2(it.x - xi) > rc * rc);
+            const bool ordered = it.image == 0 ? it.j > i : (it.j != i) & (id_i <= it.id);
+            sel[static_cast<std::size_t>(m)] = t;
+            m += static_cast<int>(near & ordered & (free_i | it.free));
+          }
+          for (int u = 0; u < m; ++u) {
+            const BinnedItem& it = binned[sel[static_cast<std::size_t>(u)]];
+            // a = smaller id (history frame), b = partner.
+            if (it.image == 0 && id_i > it.id) {
+              ba.push_back(it.j); bb.push_back(static_cast<std::int32_t>(i)); bk.push_back(0);
+            } else {
+              ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(it.j); bk.push_back(it.image);
             }
           }
         }
       }
     }
+    s.buf_a[tid] = std::move(ba);
+    s.buf_b[tid] = std::move(bb);
+    s.buf_k[tid] = std::move(bk);
   }
   // The new list reuses the old one's storage.
   PairList& np = pairs_;
@@ -365,7 +395,9 @@ void Engine::rebuild() {
   if (!s.old_b.empty()) {
     const std::int32_t* os = s.old_start.data();
     const std::int32_t* ob = s.old_b.data();
-    for (std::size_t q = 0; q < np.a.size(); ++q) {
+    const std::size_t m = np.a.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t a = np.a[q], b = np.b[q];
       for (std::int32_t e = os[a]; e < os[a + 1]; ++e) {
         if (ob[e] == b) {
