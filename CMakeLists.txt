@@ -49,12 +49,14 @@ function(shz_layer name)
   endif()
 endfunction()
 
-# The pair kernels for wide SIMD units: each file alone gets its instruction
+# The pair kernels (and the neighbour search's candidate test) for wide SIMD
+# units: each file alone gets its instruction
 # set, and every kernel file -ffp-contract=off, so that all widths round
 # alike (src/core/simd_pack.hpp); the engine picks one at run time.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/pair_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/candidate_filter_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 endif()
 add_compile_options(-ffp-contract=off)
 

@@ -270,7 +270,7 @@ void add_bench_command(CLI::App& app, CommandRegistry& reg) {
                 "write the bed as a LAMMPS data file (+ FILE.params) for bench/lammps and bench/liggghts");
   c->add_option("--kernel", o->kernel,
                  "pair-loop SIMD width: auto, scalar, sse2, avx2, avx512 (default: SHZ_PAIR_KERNEL, then auto; "
-                 "all give the same results)");
+                 "all give the same results; avx512 also widens the neighbour search's candidate test)");
   c->add_option("--wall-reps", o->wall_reps, "replays of the wall loop that measure the wall share (default 20)")
       ->check(CLI::Range(1, 100000));
   c->callback([o, &reg]() { reg.action = [o]() { return run_bench(*o); }; });

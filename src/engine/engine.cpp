@@ -9,6 +9,7 @@
 
 #include "contact/contact_law.hpp"
 #include "core/hash.hpp"
+#include "engine/candidate_filter.hpp"
 #include "engine/cell_grid.hpp"
 #include "engine/locality_order.hpp"
 
@@ -23,15 +24,6 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
 }
 
 // A grid item (particle or periodic image) as the candidate search reads it.
-struct BinnedItem {
-  Vec3 x;              // position (of the image, for an image)
-  double radius;
-  std::int64_t id;     // the particle's persistent id
-  std::int32_t j;      // the particle's index
-  std::int8_t image;   // 0, or the image's wedge turn (+1 / -1)
-  bool free;           // motion == Free
-};
-
 struct RebuildScratch {
   std::vector<std::int8_t> wrap, img;                // per particle; per image
   // Histories of the touching pairs, by particle a (index after this rebuild's
@@ -43,8 +35,8 @@ struct RebuildScratch {
   std::vector<Vec3> img_x;                           // periodic images near the wedge faces
   // The grid's items in bin order (cell by cell), with what the candidate
   // test reads of them: the cells of one stencil row are then one
-  // contiguous run of memory instead of scattered reads of 4 arrays.
-  std::vector<BinnedItem> binned;
+  // contiguous run of each array instead of scattered reads of 4 arrays.
+  BinnedItems binned;
   std::vector<std::vector<std::int32_t>> buf_a, buf_b;  // candidate pairs per thread
   std::vector<std::vector<std::int8_t>> buf_k;
 };
@@ -75,6 +67,7 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
   kernel_ = resolve_pair_kernel(cfg_.kernel);
   pair_fn_ = pair_kernel_function(kernel_);
   wall_fn_ = wall_kernel_function(kernel_);
+  filter_fn_ = candidate_filter_function(kernel_);
 }
 
 void Engine::ensure_thread_scratch() {
@@ -304,7 +297,9 @@ void Engine::rebuild() {
   s.binned.resize(static_cast<std::size_t>(n_items));
   const std::int32_t* start = s.start.data();
   const std::int32_t* items = s.items.data();
-  BinnedItem* binned = s.binned.data();
+  BinnedItems& binned = s.binned;
+  const BinnedView bv(binned);
+  const CandidateFilterFn filter = filter_fn_;
   const double skin = cfg_.skin;
 #pragma omp parallel num_threads(nth)
   {
@@ -313,8 +308,15 @@ void Engine::rebuild() {
       const int e = items[t];
       const bool is_img = e >= ln;
       const int j = is_img ? s.src[e - ln] : e;
-      binned[t] = {is_img ? s.img_x[e - ln] : p_.x[j], p_.radius[j], p_.id[j], j,
-                   is_img ? s.img[e - ln] : std::int8_t{0}, p_.motion[j] == kFree};
+      const Vec3& x = is_img ? s.img_x[e - ln] : p_.x[j];
+      binned.x[t] = x.x;
+      binned.y[t] = x.y;
+      binned.z[t] = x.z;
+      binned.radius[t] = p_.radius[j];
+      binned.id[t] = p_.id[j];
+      binned.j[t] = j;
+      binned.image[t] = is_img ? s.img[e - ln] : std::int8_t{0};
+      binned.free[t] = p_.motion[j] == kFree ? 1 : 0;
     }
     const int tid = omp_get_thread_num();
     const int tn = omp_get_num_threads();
@@ -328,16 +330,23 @@ void Engine::rebuild() {
     ba.reserve(guess);
     bb.reserve(guess);
     bk.reserve(guess);
-    std::vector<int> sel;
+    std::vector<std::int32_t> sel;
+    CandidateQuery cq;
+    cq.skin = skin;
     for (long i = lo; i < hi; ++i) {
       const Vec3 xi = p_.x[i];
-      const double Ri = p_.radius[i];
-      const bool free_i = p_.motion[i] == kFree;
-      const std::int64_t id_i = p_.id[i];
+      cq.x = xi.x;
+      cq.y = xi.y;
+      cq.z = xi.z;
+      cq.radius = p_.radius[i];
+      cq.free = p_.motion[i] == kFree;
+      cq.id = p_.id[i];
+      cq.i = static_cast<std::int32_t>(i);
       const int cx = g.cx(xi.x), cy = g.cy(xi.y), cz = g.cz(xi.z);
       // Cells x-1, x, x+1 of a row are consecutive, so their items are one
       // run, in the order of the cells and of their items.
       const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
+      int runs[18], n_runs = 0, total = 0;
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= g.nz) continue;
@@ -345,29 +354,21 @@ void Engine::rebuild() {
           const int y = cy + dy;
           if (y < 0 || y >= g.ny) continue;
           const int row = (z * g.ny + y) * g.nx;
-          const int t0 = start[row + x0], t1 = start[row + x1 + 1];
-          // The tests without branches, the passing items' positions kept
-          // in `sel`: about 1 candidate in 12 becomes a pair, so branching
-          // on each test mispredicted about once per candidate.
-          if (sel.size() < static_cast<std::size_t>(t1 - t0)) sel.resize(static_cast<std::size_t>(t1 - t0));
-          int m = 0;
-          for (int t = t0; t < t1; ++t) {
-            const BinnedItem& it = binned[t];
-            const double rc = Ri + it.radius + skin;
-            const bool near = !(norm2(it.x - xi) > rc * rc);
-            const bool ordered = it.image == 0 ? it.j > i : (it.j != i) & (id_i <= it.id);
-            sel[static_cast<std::size_t>(m)] = t;
-            m += static_cast<int>(near & ordered & (free_i | it.free));
-          }
-          for (int u = 0; u < m; ++u) {
-            const BinnedItem& it = binned[sel[static_cast<std::size_t>(u)]];
-            // a = smaller id (history frame), b = partner.
-            if (it.image == 0 && id_i > it.id) {
-              ba.push_back(it.j); bb.push_back(static_cast<std::int32_t>(i)); bk.push_back(0);
-            } else {
-              ba.push_back(static_cast<std::int32_t>(i)); bb.push_back(it.j); bk.push_back(it.image);
-            }
-          }
+          runs[2 * n_runs] = start[row + x0];
+          runs[2 * n_runs + 1] = start[row + x1 + 1];
+          total += runs[2 * n_runs + 1] - runs[2 * n_runs];
+          ++n_runs;
+        }
+      }
+      if (sel.size() < static_cast<std::size_t>(total)) sel.resize(static_cast<std::size_t>(total));
+      const int m = filter(bv, cq, runs, n_runs, sel.data());
+      for (int u = 0; u < m; ++u) {
+        const int t = sel[static_cast<std::size_t>(u)];
+        // a = smaller id (history frame), b = partner.
+        if (bv.image[t] == 0 && cq.id > bv.id[t]) {
+          ba.push_back(bv.j[t]); bb.push_back(cq.i); bk.push_back(0);
+        } else {
+          ba.push_back(cq.i); bb.push_back(bv.j[t]); bk.push_back(bv.image[t]);
         }
       }
     }

@@ -8,6 +8,7 @@
 
 #include "contact/pair_params.hpp"
 #include "core/data_bundle.hpp"
+#include "engine/candidate_filter.hpp"
 #include "engine/pair_kernel.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
@@ -168,6 +169,7 @@ class Engine {
   PairKernel kernel_ = PairKernel::Scalar;
   PairKernelFn pair_fn_ = nullptr;
   WallKernelFn wall_fn_ = nullptr;
+  CandidateFilterFn filter_fn_ = nullptr;  // the neighbour search's test, with the pair kernel's width
   std::vector<std::array<WallContacts, kMaxWalls>> wall_contacts_;  // per thread and wall (forces_body)
   double glued_omega_ = 0;
   double time_ = 0;
