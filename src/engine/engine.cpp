@@ -204,10 +204,18 @@ void Engine::rebuild() {
   // 1. Wrap into the wedge; everything vectorial turns with the particle.
   s.wrap.assign(n, 0);
   if (wedge_.periodic()) {
+    // A particle well inside a sector narrower than pi (both faces farther
+    // than 1e-9 of its distance from the axis) needs no wrap_count: its
+    // atan2 was most of this loop, and it could only give 0 there.
+    const double c = std::cos(wedge_.angle), sn = std::sin(wedge_.angle);
+    const bool narrow = wedge_.angle < kPi;
     // Every particle on its own: the same bits on any number of threads.
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      const int k = wedge_.wrap_count(p_.x[i]);
+      const Vec3& xi = p_.x[i];
+      const double tol = 1e-9 * (std::abs(xi.x) + std::abs(xi.y));
+      if (narrow && xi.y > tol && sn * xi.x - c * xi.y > tol) continue;
+      const int k = wedge_.wrap_count(xi);
       if (k == 0) continue;
       const RotZ r = wedge_.rotation(k);
       p_.x[i] = r(p_.x[i]);
@@ -222,6 +230,10 @@ void Engine::rebuild() {
   // 2. Keep the histories of touching pairs, by particle. A pair's a is the
   // one with the smaller persistent id in the old list and in the new, so a
   // history moves to the new pair with the same (a, b), whatever the images.
+  // At most every pair: reserved, so that the arrays do not grow by copies.
+  s.old_a.reserve(pairs_.size());
+  s.old_b.reserve(pairs_.size());
+  s.old_h.reserve(pairs_.size());
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     if (pairs_.history[q] == Vec3{}) continue;
     const int a = pairs_.a[q];
