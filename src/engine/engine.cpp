@@ -23,7 +23,6 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
   return (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(ib);
 }
 
-// A grid item (particle or periodic image) as the candidate search reads it.
 struct RebuildScratch {
   std::vector<std::int8_t> wrap, img;                // per particle; per image
   // Histories of the touching pairs, by particle a (index after this rebuild's
