@@ -25,9 +25,14 @@ std::uint64_t pair_key(std::int64_t ia, std::int64_t ib) {
 
 struct RebuildScratch {
   std::vector<std::int8_t> wrap, img;                // per particle; per image
-  // Histories of the touching pairs, by particle a (index after this rebuild's
-  // re-sort): pairs of a are old_b / old_h[old_start[a] .. old_start[a + 1]).
+  // Histories of the touching pairs (a, b: indices after this rebuild's
+  // re-sort). By generator (by_generator): in the old list's order, and
+  // old_start[g] .. old_start[g + 1] are those the search of particle g (its
+  // index before the re-sort) had listed. Otherwise bucketed by a: old_b /
+  // old_h[old_start[a] .. old_start[a + 1]) are the pairs of a.
   std::vector<std::int32_t> old_a, old_b, old_start;
+  std::vector<std::uint64_t> old_key;                // pair_key(old_a, old_b), by generator
+  bool by_generator = false;
   std::vector<Vec3> old_h;
   std::vector<std::int32_t> new_index;                // per particle: its index after the re-sort
   std::vector<std::int32_t> start, order, items, src, cell, fill;
@@ -226,29 +231,50 @@ void Engine::rebuild() {
       s.wrap[i] = static_cast<std::int8_t>(k);
     }
   }
-  // 2. Keep the histories of touching pairs, by particle. A pair's a is the
-  // one with the smaller persistent id in the old list and in the new, so a
-  // history moves to the new pair with the same (a, b), whatever the images.
+  // 2. Keep the histories of touching pairs. A pair's a is the one with the
+  // smaller persistent id in the old list and in the new, so a history moves
+  // to the new pair with the same (a, b), whatever the images.
+  //
+  // The list is in the order of the particles whose search found its pairs
+  // (PairList::generator: the smaller index, or a for a wedge image), and so is
+  // the new one. So the kept histories, in the old list's order, are already
+  // grouped by generator, and the new pair (a, b) finds its history in the
+  // group of its own generator: the same as the old one's, unless a or b
+  // wrapped through a wedge face since (only a wrap changes whether a pair
+  // meets through an image; the wedge's safe radius rules out seeing both),
+  // and then in the group of the other. That walks both lists in order,
+  // where a lookup by a read the old histories at random (13-22 ns per pair
+  // at 45 000 particles); a list out of that order (none the engine builds)
+  // takes the lookup by a.
   // At most every pair: reserved, so that the arrays do not grow by copies.
   s.old_a.reserve(pairs_.size());
   s.old_b.reserve(pairs_.size());
   s.old_h.reserve(pairs_.size());
+  s.old_start.assign(n + 1, 0);
+  s.by_generator = true;
+  std::int32_t last_gen = 0;
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const std::int32_t gen = pairs_.generator(q);
+    s.by_generator = s.by_generator && gen >= last_gen;
+    last_gen = gen;
     if (pairs_.history[q] == Vec3{}) continue;
     const int a = pairs_.a[q];
     const RotZ r = wedge_.rotation(s.wrap[a]);
     s.old_a.push_back(a);
     s.old_b.push_back(pairs_.b[q]);
     s.old_h.push_back(r(pairs_.history[q]));
+    ++s.old_start[gen + 1];
   }
-
+  if (s.by_generator)
+    for (std::size_t i = 0; i < n; ++i) s.old_start[i + 1] += s.old_start[i];
   double r_max = 0;
   for (double R : p_.radius) r_max = std::max(r_max, R);
   const double cut_cell = 2 * r_max + cfg_.skin;
 
   // 3. Re-sort particles by cell now and then, for memory locality.
   s.img_x.clear();
-  if (rebuilds_ % std::max(1, cfg_.sort_every) == 0) {
+  const bool resorted = rebuilds_ % std::max(1, cfg_.sort_every) == 0;
+  if (resorted) {
     locality_order(p_.x, CellGrid::around(p_.x, cut_cell), s.order);
     p_.permute(s.order);
     // The kept histories follow their particles to the new indices.
@@ -257,8 +283,8 @@ void Engine::rebuild() {
     for (auto& a : s.old_a) a = s.new_index[a];
     for (auto& b : s.old_b) b = s.new_index[b];
   }
-  // Counting sort of the kept histories by a (stable: pair order within a).
-  if (!s.old_a.empty()) {
+  // Otherwise: counting sort of the kept histories by a (stable: pair order within a).
+  if (!s.by_generator && !s.old_a.empty()) {
     const std::size_t m = s.old_a.size();
     s.old_start.assign(n + 1, 0);
     for (std::int32_t a : s.old_a) ++s.old_start[a + 1];
@@ -402,9 +428,43 @@ void Engine::rebuild() {
     np.b.insert(np.b.end(), s.buf_b[t].begin(), s.buf_b[t].end());
     np.image.insert(np.image.end(), s.buf_k[t].begin(), s.buf_k[t].end());
   }
-  // 6. Carry histories over.
+  // 6. Carry histories over (see step 2).
   np.history.assign(np.a.size(), Vec3{});
-  if (!s.old_b.empty()) {
+  if (!s.old_b.empty() && s.by_generator) {
+    const std::int32_t* os = s.old_start.data();
+    const std::int32_t* oa = s.old_a.data();
+    const std::int32_t* ob = s.old_b.data();
+    const std::int32_t* order = resorted ? s.order.data() : nullptr;  // old index of new index k
+    const std::int8_t* wrapped = s.wrap.data();                         // by old index
+    const std::size_t m = np.a.size();
+    // (a, b) as one key, for one comparison per kept history.
+    s.old_key.resize(s.old_a.size());
+    std::uint64_t* okey = s.old_key.data();
+    const long n_kept = static_cast<long>(s.old_a.size());
+#pragma omp parallel for schedule(static)
+    for (long e = 0; e < n_kept; ++e) okey[e] = pair_key(oa[e], ob[e]);
+    // The kept history of the pair `key` among those listed by particle og
+    // (its index before the re-sort), or null. Without a branch per entry:
+    // the groups are short (~2-4) and an early exit mispredicted.
+    auto find = [&](std::int32_t og, std::uint64_t key) -> const Vec3* {
+      std::int32_t hit = -1;
+      for (std::int32_t e = os[og]; e < os[og + 1]; ++e) hit = okey[e] == key ? e : hit;
+      return hit < 0 ? nullptr : &s.old_h[static_cast<std::size_t>(hit)];
+    };
+#pragma omp parallel for schedule(static)
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::int32_t a = np.a[q], b = np.b[q];
+      // The old list's generator of this pair, by the rule of
+      // PairList::generator on the indices before the re-sort (the smaller
+      // new index need not be the smaller old one).
+      const std::int32_t a0 = order ? order[a] : a, b0 = order ? order[b] : b;
+      const std::int32_t g0 = np.image[q] != 0 ? a0 : std::min(a0, b0);
+      const std::uint64_t key = pair_key(a, b);
+      const Vec3* h = find(g0, key);
+      if (h == nullptr && (wrapped[a0] != 0 || wrapped[b0] != 0)) h = find(g0 == a0 ? b0 : a0, key);
+      if (h != nullptr) np.history[q] = *h;
+    }
+  } else if (!s.old_b.empty()) {
     const std::int32_t* os = s.old_start.data();
     const std::int32_t* ob = s.old_b.data();
     const std::size_t m = np.a.size();

@@ -9,6 +9,7 @@
 // Invariant kept by the engine: overlap[p] < 0 (apart at the last force
 // evaluation) implies force, nxf and history of p are zero, so pairs that stay
 // apart are not rewritten every step. A fresh list has overlap = 0 (unknown).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct PairList {
   std::vector<std::int32_t> first, last;
 
   std::size_t size() const { return a.size(); }
+  // The particle whose neighbour search listed pair q: the smaller index,
+  // or a for a pair through a wedge image (Engine::rebuild, step 5). It is
+  // nondecreasing in q in every list the engine builds.
+  std::int32_t generator(std::size_t q) const { return image[q] != 0 ? a[q] : std::min(a[q], b[q]); }
   void resize_results() {
     force.assign(a.size(), {});
     nxf.assign(a.size(), {});

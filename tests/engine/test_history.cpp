@@ -2,6 +2,8 @@
 // crossings unchanged, and is erased when a contact opens.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/constants.hpp"
 #include "engine_fixtures.hpp"
 
@@ -17,7 +19,10 @@ struct DragResult {
   std::string digest;
 };
 
-DragResult drag_pair(double wedge_deg, double place_angle, bool rebuild_every_step, long steps) {
+// swap_indices: id 1 is particle 0 and id 0 particle 1, so that the pair's a
+// (the smaller id) has the larger index.
+DragResult drag_pair(double wedge_deg, double place_angle, bool rebuild_every_step, long steps,
+                     bool swap_indices = false) {
   const Material m = test::soft_material(0.5);
   const PairTable table = test::single_species_table(m, 4.1e-6);
   Particles p;
@@ -27,10 +32,13 @@ DragResult drag_pair(double wedge_deg, double place_angle, bool rebuild_every_st
   // contact shears. A huge density makes the contact forces negligible for the
   // motion, so the pair stays in contact on straight paths.
   const RotZ rot = RotZ::angle(place_angle);
-  p.add(0, 0, R, 1e9, rot(Vec3{r0, 0, 0.02}));
-  p.add(1, 0, R, 1e9, rot(Vec3{r0 + 2 * R - 2e-5, 0, 0.02}));
-  p.v[0] = rot(Vec3{0, 0.010, 0});
-  p.v[1] = rot(Vec3{0, 0.011, 0});
+  const int i0 = swap_indices ? 1 : 0, i1 = 1 - i0;
+  for (int i = 0; i < 2; ++i) {
+    if (i == i0) p.add(0, 0, R, 1e9, rot(Vec3{r0, 0, 0.02}));
+    else p.add(1, 0, R, 1e9, rot(Vec3{r0 + 2 * R - 2e-5, 0, 0.02}));
+  }
+  p.v[i0] = rot(Vec3{0, 0.010, 0});
+  p.v[i1] = rot(Vec3{0, 0.011, 0});
   EngineConfig cfg;
   cfg.dt = 1e-5;
   cfg.skin = 2e-4;
@@ -46,8 +54,7 @@ DragResult drag_pair(double wedge_deg, double place_angle, bool rebuild_every_st
   // History lives on the pair, in the frame of the smaller id (0). Undo the
   // placement rotation and any wrap the particle had (its current angle).
   const Particles& q = e.particles();
-  int i0 = q.id[0] == 0 ? 0 : 1;
-  const Vec3 x0 = q.x[i0];
+  const Vec3 x0 = q.x[q.id[0] == 0 ? 0 : 1];
   const double ang = std::atan2(x0.y, x0.x);
   Vec3 h{};
   for (std::size_t t = 0; t < e.pairs().size(); ++t) h = e.pairs().history[t];
@@ -80,6 +87,16 @@ TEST(ContactHistory, SurvivesWedgeCrossingUnchanged) {
   EXPECT_NEAR(wedge.history.x, full.history.x, 1e-9 * norm(full.history));
   EXPECT_NEAR(wedge.history.y, full.history.y, 1e-9 * norm(full.history));
   EXPECT_NEAR(wedge.history.z, full.history.z, 1e-9 * norm(full.history));
+  // The same with the smaller id at the larger index, rebuilt every step:
+  // at the rebuilds where one of the two has wrapped and the other not, the
+  // pair meets through an image, and the search lists it from the other
+  // particle (PairList::generator), where the carry-over must look for its
+  // history too.
+  const DragResult swapped = drag_pair(90, start, true, 1500, true);
+  ASSERT_GT(swapped.rebuilds, 1000);
+  EXPECT_NEAR(swapped.history.x, full.history.x, 1e-9 * norm(full.history));
+  EXPECT_NEAR(swapped.history.y, full.history.y, 1e-9 * norm(full.history));
+  EXPECT_NEAR(swapped.history.z, full.history.z, 1e-9 * norm(full.history));
 }
 
 TEST(ContactHistory, ErasedWhenContactOpens) {
@@ -148,6 +165,60 @@ TEST(ContactHistory, SurvivesReSortingUnchanged) {
   for (std::size_t t = 0; t < a.pairs().size(); ++t) touching += norm(a.pairs().history[t]) > 0;
   EXPECT_EQ(touching, 40);
   EXPECT_EQ(a.digest(), b.digest());
+}
+
+// The carry-over walks the old list by generator (PairList::generator), the
+// order every list the engine builds is in; a list out of that order (here: a
+// restored state whose pairs were reversed) takes the lookup by a instead.
+// Both must carry every history to the same new pair: after one rebuild from
+// the same state the two engines are bit-identical. A dense packing sheared by
+// its floor, so that many histories are nonzero. (No wedge here: a gas can
+// reach the axis, where a particle may see a partner and its image at once and
+// then one (a, b) has two histories; the shear cell's core cylinder rules that
+// out, and SurvivesWedgeCrossingUnchanged covers the images.)
+TEST(ContactHistory, CarryOverDoesNotDependOnTheOldListsOrder) {
+  const Material m = test::soft_material(0.3);
+  const PairTable table = test::single_species_table(m, 4.1e-6);
+  Particles p = test::random_gas(400, 1.2e-3, 0.015, 0.03, 0.3, 11);
+  EngineConfig cfg;
+  cfg.dt = 2e-6;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, -200};
+  const Wedge wd;  // the whole circle
+  WallSet walls = test::cylinder_walls(0.015);
+  walls.floors[0].omega_inner = walls.floors[0].omega_outer = 5;
+  Engine e(p, walls, wd, table, cfg);
+  e.run(6000);
+  long touching = 0;
+  for (std::size_t q = 0; q < e.pairs().size(); ++q) touching += !(e.pairs().history[q] == Vec3{});
+  ASSERT_GT(touching, 150);  // else the test would test little
+  const DataBundle saved = e.save();
+  DataBundle reversed = saved;
+  for (const char* k : {"engine/pair_a", "engine/pair_b", "engine/pair_image"}) {
+    auto& v = reversed.i64.at(k);
+    std::reverse(v.begin(), v.end());
+  }
+  for (const char* k : {"engine/pair_history", "engine/pair_force", "engine/pair_nxf"}) {
+    auto& v = reversed.f64.at(k);  // Vec3 arrays: x, y, z per pair
+    std::vector<double> r(v.size());
+    const std::size_t np = v.size() / 3;
+    for (std::size_t q = 0; q < np; ++q)
+      for (int c = 0; c < 3; ++c) r[3 * q + c] = v[3 * (np - 1 - q) + c];
+    v.swap(r);
+  }
+  std::reverse(reversed.f64.at("engine/pair_overlap").begin(), reversed.f64.at("engine/pair_overlap").end());
+  Engine in_order(p, walls, wd, table, cfg), out_of_order(p, walls, wd, table, cfg);
+  in_order.restore(saved);
+  out_of_order.restore(reversed);
+  in_order.invalidate();
+  out_of_order.invalidate();
+  in_order.step();
+  out_of_order.step();
+  EXPECT_EQ(in_order.digest(), out_of_order.digest());
+  // And both continue the uninterrupted run's trajectory (the same rebuild).
+  e.invalidate();
+  e.step();
+  EXPECT_EQ(in_order.digest(), e.digest());
 }
 
 }  // namespace
