@@ -242,9 +242,9 @@ void Engine::rebuild() {
   // group of its own generator: the same as the old one's, unless a or b
   // wrapped through a wedge face since (only a wrap changes whether a pair
   // meets through an image; the wedge's safe radius rules out seeing both),
-  // and then in the group of the other. That walks both lists in order,
-  // where a lookup by a read the old histories at random (13-22 ns per pair
-  // at 45 000 particles); a list out of that order (none the engine builds)
+  // and then in the group of the other. That needs no sort of the kept
+  // histories (the counting sort by a below cost 1.5-1.8 ms per rebuild at
+  // 45 000 particles); a list out of that order (none the engine builds)
   // takes the lookup by a.
   // At most every pair: reserved, so that the arrays do not grow by copies.
   s.old_a.reserve(pairs_.size());
