@@ -209,8 +209,9 @@ void Engine::rebuild() {
   s.wrap.assign(n, 0);
   if (wedge_.periodic()) {
     // A particle well inside a sector narrower than pi (both faces farther
-    // than 1e-9 of its distance from the axis) needs no wrap_count: its
-    // atan2 was most of this loop, and it could only give 0 there.
+    // than 1e-9 (|x| + |y|), at least 1e-9 of its distance from the axis)
+    // needs no wrap_count: its atan2 was most of this loop, and it could
+    // only give 0 there.
     const double c = std::cos(wedge_.angle), sn = std::sin(wedge_.angle);
     const bool narrow = wedge_.angle < kPi;
     // Every particle on its own: the same bits on any number of threads.
@@ -454,11 +455,11 @@ void Engine::rebuild() {
 #pragma omp parallel for schedule(static)
     for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t a = np.a[q], b = np.b[q];
-      // The old list's generator of this pair, by the rule of
-      // PairList::generator on the indices before the re-sort (the smaller
-      // new index need not be the smaller old one).
+      // The old list's generator of this pair: the same rule on the indices
+      // before the re-sort (the smaller new index need not be the smaller
+      // old one).
       const std::int32_t a0 = order ? order[a] : a, b0 = order ? order[b] : b;
-      const std::int32_t g0 = np.image[q] != 0 ? a0 : std::min(a0, b0);
+      const std::int32_t g0 = PairList::generator_of(a0, b0, np.image[q]);
       const std::uint64_t key = pair_key(a, b);
       const Vec3* h = find(g0, key);
       if (h == nullptr && (wrapped[a0] != 0 || wrapped[b0] != 0)) h = find(g0 == a0 ? b0 : a0, key);

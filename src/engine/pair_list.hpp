@@ -41,7 +41,9 @@ struct PairList {
   // The particle whose neighbour search listed pair q: the smaller index,
   // or a for a pair through a wedge image (Engine::rebuild, step 5). It is
   // nondecreasing in q in every list the engine builds.
-  std::int32_t generator(std::size_t q) const { return image[q] != 0 ? a[q] : std::min(a[q], b[q]); }
+  std::int32_t generator(std::size_t q) const { return generator_of(a[q], b[q], image[q]); }
+  // The same rule for the particles a, b (any indexing) and image k.
+  static std::int32_t generator_of(std::int32_t a, std::int32_t b, std::int8_t k) { return k != 0 ? a : std::min(a, b); }
   void resize_results() {
     force.assign(a.size(), {});
     nxf.assign(a.size(), {});

@@ -106,7 +106,7 @@ TEST(CandidateFilter, WideTestGivesTheScalarLists) {
     if (t % 10 == 0) it = {2.0, 0, 0, 0.75, it.id, it.j, it.image, it.free};
   }
   const BinnedItems b = binned(items);
-  long compared = 0, passed = 0;
+  long passed = 0;
   for (int trial = 0; trial < 400; ++trial) {
     CandidateQuery q = query_at_origin();
     q.x = trial % 10 == 0 ? 0.0 : pos(rng) / 3;
@@ -127,12 +127,10 @@ TEST(CandidateFilter, WideTestGivesTheScalarLists) {
     const auto wide = run_filter(filter_candidates_w8, b, q, runs);
     const auto narrow = run_filter(filter_candidates_scalar, b, q, runs);
     EXPECT_EQ(wide, narrow) << "trial " << trial;
-    ++compared;
     passed += static_cast<long>(narrow.size());
   }
   // The comparison means something only if items pass and fail.
   EXPECT_GT(passed, 200);
-  EXPECT_EQ(compared, 400);
 }
 
 }  // namespace
