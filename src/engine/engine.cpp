@@ -144,6 +144,7 @@ void Engine::advance(bool store, bool drift_next) {
   const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
   double max_d2 = 0;
   ensure_thread_scratch();
+  ensure_ownership();
   const double c0 = omp_get_wtime();
   double c1 = c0;
   const bool drifted = drifted_;
@@ -191,8 +192,7 @@ void Engine::advance(bool store, bool drift_next) {
     const double c3 = omp_get_wtime();
     phase_.pairs += pairs_done_clock_ - c1;
     phase_.particles += c3 - pairs_done_clock_;
-    split_pairs_.update(static_cast<long>(pairs_.size()));
-    split_particles_.update(static_cast<long>(p_.size()));
+    own_.rebalance(pairs_, n);
   }
   drifted_ = drift_next;
   ++steps_;
@@ -481,7 +481,7 @@ void Engine::rebuild() {
     }
   }
   np.resize_results();
-  np.build_gather(n, s.fill);
+  own_.invalidate();
   x_ref_ = p_.x;
   disk_torque_.assign(n, 0.0);
   for (int wi = 0; wi < kMaxWalls; ++wi) {
@@ -493,56 +493,15 @@ void Engine::rebuild() {
   need_rebuild_ = false;
 }
 
-void Engine::LoopSplit::range(int tid, int tn, long total, long& lo, long& hi) {
-  if (static_cast<int>(cut.size()) != tn + 1 || cut.back() != total) {
-    // Every thread sees the same stale split; one recomputes it: scaled to the
-    // new length (a rebuild changes the list little), or even for a new team.
-#pragma omp barrier
-#pragma omp single
-    {
-      if (static_cast<int>(cut.size()) == tn + 1 && cut.back() > 0) {
-        const double scale = static_cast<double>(total) / static_cast<double>(cut.back());
-        for (int t = 1; t < tn; ++t) cut[t] = std::min(total, static_cast<long>(static_cast<double>(cut[t]) * scale));
-        cut[tn] = total;
-      } else {
-        cut.resize(tn + 1);
-        for (int t = 0; t <= tn; ++t) cut[t] = total * t / tn;
-        busy.assign(tn, 0.0);
-      }
-    }
-  }
-  lo = cut[tid];
-  hi = cut[tid + 1];
-}
-
-void Engine::LoopSplit::update(long total) {
-  const int tn = static_cast<int>(busy.size());
-  if (tn < 2 || static_cast<int>(cut.size()) != tn + 1 || cut.back() != total) return;
-  double sum = 0;
-  for (double b : busy) {
-    if (!(b > 0)) return;
-    sum += b;
-  }
-  // Cost is taken as uniform within each range (busy / length); the new cuts
-  // divide the total cost evenly, moved half-way to damp the timing noise.
-  std::vector<long> next(cut);
-  int t = 0;
-  double below = 0;  // cost of ranges 0..t-1
-  for (int k = 1; k < tn; ++k) {
-    const double target = sum * k / tn;
-    while (t < tn - 1 && below + busy[t] < target) below += busy[t++];
-    const long len = cut[t + 1] - cut[t];
-    const double frac = busy[t] > 0 ? (target - below) / busy[t] : 0.0;
-    const long x = cut[t] + static_cast<long>(std::clamp(frac, 0.0, 1.0) * static_cast<double>(len));
-    next[k] = (cut[k] + x) / 2;
-  }
-  for (int k = 1; k < tn; ++k) next[k] = std::clamp(next[k], next[k - 1], total);
-  cut.swap(next);
+void Engine::ensure_ownership() {
+  const int tn = omp_get_max_threads();
+  if (!own_.valid(tn)) own_.build(pairs_, static_cast<long>(p_.size()), tn);
 }
 
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
   const long n = static_cast<long>(p_.size());
   ensure_thread_scratch();
+  ensure_ownership();
 #pragma omp parallel
   {
     // The scatter's accumulators start at +0 (the drift does this in step()).
@@ -553,8 +512,7 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
     }
     forces_body(pair_dt, wall_dt, h, store, drift_next);
   }
-  split_pairs_.update(static_cast<long>(pairs_.size()));
-  split_particles_.update(static_cast<long>(p_.size()));
+  own_.rebalance(pairs_, n);
 }
 
 void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
@@ -572,8 +530,6 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   Vec3* pnxf = pairs_.nxf.data();
   Vec3* phist = pairs_.history.data();
   double* pover = pairs_.overlap.data();
-  const std::int32_t* offset = pairs_.offset.data();
-  const std::int32_t* entry = pairs_.entry.data();
   const Vec3* x = p_.x.data();
   Vec3* v = p_.v.data();
   Vec3* w = p_.w.data();
@@ -582,21 +538,20 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   const std::uint8_t* motion = p_.motion.data();
   Vec3* pf = p_.f.data();
   Vec3* pt = p_.t.data();
-  // A thread's pair loop adds each pair's force and torques straight into
-  // the accumulators (p_.f, p_.t, +0 on entry) of the particles whose first
-  // pair lies in its range (all of them on one thread); the pairs of such a
-  // particle in later threads' ranges store their results, and the
-  // particle loop adds them after the scattered part. Pairs are visited in
-  // the order of q, which is the order of every particle's gather entries,
-  // so every sum is added in pair order, whatever the thread count. (Pairs
-  // that are apart contribute exact zeros, skipping them changes no bit: an
-  // accumulator that starts at +0 never becomes -0.)
+  // Every thread adds the forces and torques on its own particles
+  // (engine/thread_ownership.hpp) into their accumulators (p_.f, p_.t, +0 on
+  // entry), in pair order, so every sum is added in pair order whatever the
+  // thread count. (Pairs that are apart contribute exact zeros, skipping
+  // them changes no bit: an accumulator that starts at +0 never becomes -0.)
   const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
-  const std::int32_t* first = pairs_.first.data();
-  const std::int32_t* last = pairs_.last.data();
-  long q0, q1, p0, p1;
-  split_pairs_.range(tid, tn, np, q0, q1);
-  split_particles_.range(tid, tn, n, p0, p1);
+  // Not valid only for a team other than the one ensure_ownership prepared
+  // (it never is): then thread 0 evaluates every pair.
+  const bool owned = own_.valid(tn) && own_.ordered;
+  long p0 = n * tid / tn, p1 = n * (tid + 1) / tn;
+  if (own_.valid(tn)) {
+    p0 = own_.cut[tid];
+    p1 = own_.cut[tid + 1];
+  }
   double clock0 = tn > 1 ? omp_get_wtime() : 0.0;
   // Pair forces (engine/pair_kernel.hpp): xi for every pair, the contact law
   // for touching ones, scattered as above.
@@ -622,16 +577,43 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   args.dt = pair_dt;
   args.scatter_force = pf;
   args.scatter_torque = pt;
-  args.first = first;
+  args.own_lo = p0;
+  args.own_hi = p1;
   args.scatter_all = tn == 1;
   args.store_results = store;
-  pair_fn_(args, q0, q1);
-  const long* cut = split_pairs_.cut.data();  // the threads' pair ranges
-  if (tn > 1) split_pairs_.busy[tid] = omp_get_wtime() - clock0;
-  // Every pair is done before any particle gathers.
+  if (tn == 1) {
+    pair_fn_(args, 0, np);
+  } else if (owned) {
+    // Foreign pairs below this thread's own, its own, foreign pairs above.
+    ThreadOwnership::Foreign& fp = own_.foreign[tid];
+    PairKernelArgs fa = args;
+    fa.a = fp.a.data();
+    fa.b = fp.b.data();
+    fa.image = fp.image.data();
+    fa.history = fp.history.data();
+    fa.force = fp.force.data();
+    fa.nxf = fp.nxf.data();
+    fa.overlap = fp.overlap.data();
+    fa.store_results = false;
+    if (fp.below > 0) pair_fn_(fa, 0, fp.below);
+    pair_fn_(args, own_.pair_cut[tid], own_.pair_cut[tid + 1]);
+    if (static_cast<long>(fp.size()) > fp.below) pair_fn_(fa, fp.below, static_cast<long>(fp.size()));
+  } else if (tid == 0) {
+    args.scatter_all = true;
+    pair_fn_(args, 0, np);
+  }
+  double busy = tn > 1 ? omp_get_wtime() - clock0 : 0.0;
+  // Every pair is done before the histories are copied and the particles
+  // move.
 #pragma omp barrier
   if (tid == 0) pairs_done_clock_ = omp_get_wtime();
   clock0 = tn > 1 ? omp_get_wtime() : 0.0;
+  // The next pair loop's old histories of this thread's foreign pairs.
+  if (owned) own_.snapshot(pairs_, tid);
+  if (own_.valid(tn)) {
+    p0 = own_.particle_cut[tid];
+    p1 = own_.particle_cut[tid + 1];
+  }
   // Wall contacts of this thread's particles, wall by wall, on packs
   // (engine/wall_kernel.hpp); each wall's list is in particle order.
   std::array<WallContacts, kMaxWalls>& wc = wall_contacts_[tid];
@@ -640,39 +622,11 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   // With drift_next: the next step's drift, and its largest displacement.
   const RotZ spin = drift_next ? RotZ::angle(glued_omega_ * cfg_.dt) : RotZ{};
   double local_max_d2 = 0;
-  // Per particle: gather (fixed order), walls, gravity, damping, half kick.
+  // Per particle: walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
   // parallel region, whose end is one.
   for (long i = p0; i < p1; ++i) {
-    const double R = radius[i];
-    // The range holding its first pair scattered those of its pairs that
-    // lie in it (none: +0); the pairs of later ranges follow, in pair order.
-    Vec3 f = pf[i], t = pt[i];
-    long later = np;  // the end of the range that holds the first pair
-    for (int k = 1; k < tn; ++k) {
-      if (cut[k] > first[i]) {
-        later = cut[k];
-        break;
-      }
-    }
-    if (last[i] >= later) {
-      for (int e = offset[i]; e < offset[i + 1]; ++e) {
-        const int code = entry[e];
-        const int q = code >> 2;
-        if (q < later) continue;
-        const Vec3 F = pforce[q];
-        const Vec3 T = (-R) * pnxf[q];  // torque of pair q on this particle (own frame of the pair)
-        if ((code & 2) == 0) {
-          // f -= F is f += (-F) bit for bit; negation is exact.
-          f += (code & 1) ? -F : F;
-          t += T;
-        } else {
-          const RotZ& back = pimg[q] > 0 ? rot_minus_ : rot_plus_;
-          f -= back(F);
-          t += back(T);
-        }
-      }
-    }
+    Vec3 f = pf[i], t = pt[i];  // the sum of its pairs, this thread's scatter
     const std::uint8_t m = motion[i];
     double disk_tz = 0;
     if (m == kFree) {
@@ -733,7 +687,10 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     if (drift_next && m != kFree) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
   }
   if (drift_next) drift_max_d2_[tid] = local_max_d2;
-  if (tn > 1) split_particles_.busy[tid] = omp_get_wtime() - clock0;
+  if (tn > 1 && own_.valid(tn)) {
+    own_.busy_pairs[tid] = busy;
+    own_.busy_particles[tid] = omp_get_wtime() - clock0;
+  }
 }
 
 
@@ -796,8 +753,7 @@ std::size_t Engine::memory_bytes() const {
   for (const auto& h : p_.wall_history) b += bytes_of(h);
   for (const auto& h : wall_force_) b += bytes_of(h);
   b += bytes_of(pairs_.a) + bytes_of(pairs_.b) + bytes_of(pairs_.image) + bytes_of(pairs_.history) +
-       bytes_of(pairs_.force) + bytes_of(pairs_.nxf) + bytes_of(pairs_.overlap) + bytes_of(pairs_.offset) +
-       bytes_of(pairs_.entry) + bytes_of(pairs_.first) + bytes_of(pairs_.last);
+       bytes_of(pairs_.force) + bytes_of(pairs_.nxf) + bytes_of(pairs_.overlap) + own_.bytes();
   for (const auto& per_thread : wall_contacts_)
     for (const auto& c : per_thread) b += c.bytes();
   return b;
@@ -950,8 +906,8 @@ void Engine::restore(const DataBundle& b) {
   if (pl.b.size() != np || pl.image.size() != np || pl.history.size() != np || pl.force.size() != np ||
       pl.nxf.size() != np || pl.overlap.size() != np)
     throw std::runtime_error("engine state: inconsistent pair arrays");
-  pl.build_gather(n);
   pairs_ = std::move(pl);
+  own_.invalidate();
   disk_torque_ = b.doubles("engine/disk_torque");
   for (int wi = 0; wi < kMaxWalls; ++wi) wall_force_[wi] = get_vec3(b, "engine/wall_force_" + std::to_string(wi));
   for (int wi = 0; wi < walls_.count(); ++wi)

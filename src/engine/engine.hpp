@@ -12,6 +12,7 @@
 #include "engine/pair_kernel.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
+#include "engine/thread_ownership.hpp"
 #include "engine/wall_kernel.hpp"
 #include "geometry/walls.hpp"
 #include "geometry/wedge.hpp"
@@ -136,6 +137,7 @@ class Engine {
   double kick_and_drift(long i, double dt, double h, const RotZ& spin);
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
+  void ensure_ownership();       // own_ for the next team (serial, before the parallel region)
   // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
   void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
   void advance(bool store_pair_results, bool drift_next);
@@ -152,17 +154,10 @@ class Engine {
   // Bit w set: particle may touch wall w (its wall_force_ / wall_history may be
   // nonzero). Clear bits let the wall loop skip rewriting zeros every step.
   std::vector<std::uint8_t> wall_touch_;
-  // Split of a loop into contiguous per-thread ranges, moved after every step
-  // so that the threads' measured busy times equalise (the cost per pair varies
-  // through the bed). Any split gives the same results: iterations are
-  // independent and every particle gathers in a fixed order.
-  struct LoopSplit {
-    std::vector<long> cut;      // thread t: [cut[t], cut[t+1])
-    std::vector<double> busy;   // seconds thread t spent in its range, last step
-    void range(int tid, int tn, long total, long& lo, long& hi);  // all threads call it
-    void update(long total);    // after the loop, outside the parallel region
-  };
-  LoopSplit split_pairs_, split_particles_;
+  // Which thread owns which particles and pairs in forces_body
+  // (engine/thread_ownership.hpp); ensure_ownership builds it for the next
+  // team when the list, the particles or the team changed.
+  ThreadOwnership own_;
   PhaseTimes phase_;
   double pairs_done_clock_ = 0;  // thread 0's clock when the pair loop's barrier released
   RotZ rot_plus_, rot_minus_;

@@ -40,20 +40,17 @@ struct PairKernelArgs {
   int n_species = 0;
   RotZ rot_plus, rot_minus;  // wedge image +1 / -1
   double dt = 0;             // tangential spring increment
-  // Scatter targets (force, torque per particle; added to) or null. With
-  // several threads a particle is scattered by the range [q0, q1) that holds
-  // its first pair (first[i] >= q0, arrays of PairList): its sums begin in
-  // pair order there, and the pairs of later ranges are added by the gather
-  // after them, in pair order too. scatter_all: every particle (one thread,
-  // the range is the whole list).
+  // Scatter targets (force, torque per particle; added to) or null. Only
+  // the particles [own_lo, own_hi) are scattered to (the calling thread's
+  // own, see Engine::forces_body); scatter_all: every particle (one thread).
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
-  const std::int32_t* first = nullptr;
+  long own_lo = 0, own_hi = 0;
   bool scatter_all = false;
   // Whether force and nxf are written for every touching pair. When false
-  // they are written only for pairs that are not scattered in full (the
-  // later gather reads those); the rest keep stale values, which the engine
-  // never reads (Engine::step stores them on the last step of every run).
+  // (and the pairs are scattered) they are not written at all; the stale
+  // values are never read (Engine::step stores them on the last step of
+  // every run).
   bool store_results = true;
 };
 

@@ -145,7 +145,6 @@ template <int W>
   if (g.scatter_force != nullptr) {
     __builtin_prefetch(&g.scatter_force[i], 1);
     __builtin_prefetch(&g.scatter_torque[i], 1);
-    if (!g.scatter_all) __builtin_prefetch(&g.first[i]);
   }
 }
 
@@ -161,25 +160,13 @@ inline void store_apart(const PairKernelArgs& g, long p, double xi) {
   if (g.overlap[p] >= 0) clear_results(g, p);
   g.overlap[p] = xi;
 }
-// Pair p of particles a, b and image k, in the range that starts at q0;
-// f: force on a; nx: n x f_t; h: new history; ra, rb: the radii.
-inline void store_touching(const PairKernelArgs& g, long q0, long p, int a, int b, int k, double fx, double fy,
-                           double fz, double nx, double ny, double nz, double hx, double hy, double hz, double Ra,
-                           double Rb) {
-  g.history[p] = {hx, hy, hz};
-  if (g.scatter_force == nullptr) {
-    g.force[p] = {fx, fy, fz};
-    g.nxf[p] = {nx, ny, nz};
-    return;
-  }
-  // Force on a, minus it on b; torques -R (n x f_t) on both; b's turned
-  // back into its own frame when it meets a through a wedge image.
-  const bool to_a = g.scatter_all || g.first[a] >= q0;
-  const bool to_b = g.scatter_all || g.first[b] >= q0;
-  if (g.store_results || !(to_a && to_b)) {
-    g.force[p] = {fx, fy, fz};
-    g.nxf[p] = {nx, ny, nz};
-  }
+// Whether particle i is one the caller scatters to.
+inline bool owned(const PairKernelArgs& g, long i) { return g.scatter_all || (i >= g.own_lo && i < g.own_hi); }
+// Force f on a, minus it on b; torques -R (n x f_t) on both, b's turned back
+// into its own frame when it meets a through a wedge image; each only where
+// to_a / to_b.
+inline void scatter_pair(const PairKernelArgs& g, bool to_a, bool to_b, int a, int b, int k, double fx, double fy,
+                         double fz, double nx, double ny, double nz, double Ra, double Rb) {
   Vec3* sf = g.scatter_force;
   Vec3* st = g.scatter_torque;
   const double ra = -Ra, rb = -Rb;
@@ -199,6 +186,18 @@ inline void store_touching(const PairKernelArgs& g, long q0, long p, int a, int 
     }
   }
 }
+// Pair p of particles a, b and image k; f: force on a; nx: n x f_t; h: new
+// history; Ra, Rb: the radii.
+inline void store_touching(const PairKernelArgs& g, long p, int a, int b, int k, double fx, double fy, double fz,
+                           double nx, double ny, double nz, double hx, double hy, double hz, double Ra, double Rb) {
+  g.history[p] = {hx, hy, hz};
+  if (g.scatter_force == nullptr || g.store_results) {
+    g.force[p] = {fx, fy, fz};
+    g.nxf[p] = {nx, ny, nz};
+  }
+  if (g.scatter_force == nullptr) return;
+  scatter_pair(g, owned(g, a), owned(g, b), a, b, k, fx, fy, fz, nx, ny, nz, Ra, Rb);
+}
 
 // One pair at a time, on doubles.
 inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
@@ -214,7 +213,7 @@ inline void pair_forces_scalar(const PairKernelArgs& g, long q0, long q1) {
     const ContactForce c = contact_force(kin, mo.pp, mo.history, g.dt);
     const Vec3 nxf = cross(kin.n, c.f_t);
     g.overlap[q] = sep.xi;
-    store_touching(g, q0, q, g.a[q], g.b[q], g.image[q], c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z,
+    store_touching(g, q, g.a[q], g.b[q], g.image[q], c.force.x, c.force.y, c.force.z, nxf.x, nxf.y, nxf.z,
                    c.history.x, c.history.y, c.history.z, in.Ra, in.Rb);
   }
 }
@@ -247,7 +246,7 @@ struct TouchingQueue {
 // chain of square roots and divisions and filled the reorder window, so the
 // next pack's law could not start meanwhile.
 template <int W, class T>
-void law_on_queue(const PairKernelArgs& g, long q0, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp, int count,
+void law_on_queue(const PairKernelArgs& g, TouchingQueue<W>& tq, const ParamLookup<W, T>& pp, int count,
                   int real) {
   using Q = TouchingQueue<W>;
   enum { FO = 0, NX = 3, HI = 6, kOut = 9 };
@@ -270,7 +269,7 @@ void law_on_queue(const PairKernelArgs& g, long q0, TouchingQueue<W>& tq, const 
     c.history.x.store(out[HI] + t); c.history.y.store(out[HI + 1] + t); c.history.z.store(out[HI + 2] + t);
   }
   for (int e = 0; e < std::min(count, real); ++e)
-    store_touching(g, q0, tq.q[e], tq.a[e], tq.b[e], static_cast<int>(tq.v[Q::IMG][e]), out[FO][e],
+    store_touching(g, tq.q[e], tq.a[e], tq.b[e], static_cast<int>(tq.v[Q::IMG][e]), out[FO][e],
                    out[FO + 1][e], out[FO + 2][e], out[NX][e], out[NX + 1][e], out[NX + 2][e], out[HI][e],
                    out[HI + 1][e], out[HI + 2][e], tq.v[Q::RA][e], tq.v[Q::RB][e]);
   const int rest = tq.n - count;
@@ -358,13 +357,13 @@ void pair_forces_packed(const PairKernelArgs& g, long q0, long q1) {
     T::compress_store(tq.a + n, touch, ia);
     T::compress_store(tq.b + n, touch, ib);
     tq.n = n + __builtin_popcount(touch);
-    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, q0, tq, pp, tq.n / W * W, tq.n);
+    if (tq.n >= Q::kBatch) law_on_queue<W, T>(g, tq, pp, tq.n / W * W, tq.n);
   }
   if (tq.n == 0) return;
   // The last pack: entries past the queue's end repeat its last one.
   const int real = tq.n, padded = (real + W - 1) / W * W;
   for (int e = real; e < padded; ++e) tq.copy(e, real - 1);
-  law_on_queue<W, T>(g, q0, tq, pp, padded, real);
+  law_on_queue<W, T>(g, tq, pp, padded, real);
 }
 
 template <int W, class T>

@@ -1,0 +1,166 @@
+// Which thread evaluates which pairs (engine/thread_ownership.hpp): every pair
+// once by the thread owning the particle that listed it, and once more by the
+// thread owning its other particle when that is another thread; a list out of
+// generator order falls back to one thread's pair loop with the same bits.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <random>
+
+#include "engine/engine.hpp"
+#include "engine/thread_ownership.hpp"
+#include "engine_fixtures.hpp"
+
+namespace shz {
+namespace {
+
+// A list as the engine builds it: for every particle g in index order, its
+// pairs with higher indices (image 0), then some through a wedge image
+// (a = g, b anywhere, image +-1).
+PairList random_list(long n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> count(0, 5), offset(1, 40), image(0, 9);
+  std::uniform_int_distribution<long> anywhere(0, n - 1);
+  PairList pl;
+  for (long g = 0; g < n; ++g) {
+    const int k = count(rng);
+    for (int e = 0; e < k; ++e) {
+      const long o = g + offset(rng);
+      if (o >= n) continue;
+      // a is the smaller id, which need not be the smaller index
+      const bool swap = (e & 1) != 0;
+      pl.a.push_back(static_cast<std::int32_t>(swap ? o : g));
+      pl.b.push_back(static_cast<std::int32_t>(swap ? g : o));
+      pl.image.push_back(0);
+    }
+    if (image(rng) == 0) {
+      long o = anywhere(rng);
+      if (o == g) o = (g + 1) % n;
+      pl.a.push_back(static_cast<std::int32_t>(g));
+      pl.b.push_back(static_cast<std::int32_t>(o));
+      pl.image.push_back(static_cast<std::int8_t>(o % 2 == 0 ? 1 : -1));
+    }
+  }
+  pl.history.resize(pl.a.size());
+  for (std::size_t q = 0; q < pl.a.size(); ++q) pl.history[q] = {1.0 * q, -2.0 * q, 0.5};
+  pl.resize_results();
+  return pl;
+}
+
+TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
+  const long n = 3000;
+  const PairList pl = random_list(n, 5);
+  long crossing_images = 0;
+  for (int tn : {2, 3, 5}) {
+    ThreadOwnership own;
+    own.build(pl, n, tn);
+    ASSERT_TRUE(own.valid(tn));
+    ASSERT_TRUE(own.ordered);
+    ASSERT_EQ(own.cut.size(), static_cast<std::size_t>(tn + 1));
+    EXPECT_EQ(own.cut.front(), 0);
+    EXPECT_EQ(own.cut.back(), n);
+    EXPECT_TRUE(std::is_sorted(own.cut.begin(), own.cut.end()));
+    // The cost model splits evenly: no thread gets less than a fifth of its share.
+    for (int t = 0; t < tn; ++t) EXPECT_GT(own.cut[t + 1] - own.cut[t], n / tn / 5) << tn << " threads, " << t;
+    EXPECT_EQ(own.pair_cut.front(), 0);
+    EXPECT_EQ(own.pair_cut.back(), static_cast<long>(pl.size()));
+    std::vector<int> seen_foreign(pl.size(), 0);
+    for (int t = 0; t < tn; ++t) {
+      // Own pairs: exactly those whose generator this thread owns.
+      for (long q = own.pair_cut[t]; q < own.pair_cut[t + 1]; ++q) EXPECT_EQ(own.owner(pl.generator(q)), t) << q;
+      const ThreadOwnership::Foreign& f = own.foreign[t];
+      EXPECT_TRUE(std::is_sorted(f.q.begin(), f.q.end()));
+      EXPECT_EQ(f.below, std::lower_bound(f.q.begin(), f.q.end(), own.pair_cut[t]) - f.q.begin());
+      for (std::size_t e = 0; e < f.size(); ++e) {
+        const std::int32_t q = f.q[e];
+        ++seen_foreign[q];
+        EXPECT_EQ(f.a[e], pl.a[q]);
+        EXPECT_EQ(f.b[e], pl.b[q]);
+        EXPECT_EQ(f.image[e], pl.image[q]);
+        EXPECT_EQ(f.history[e], pl.history[q]);
+        crossing_images += pl.image[q] != 0;
+      }
+    }
+    // Foreign exactly where the two particles have different owners, to the
+    // owner of the one that did not list it.
+    long crossing = 0;
+    for (std::size_t q = 0; q < pl.size(); ++q) {
+      const std::int32_t g = pl.generator(q), o = g == pl.a[q] ? pl.b[q] : pl.a[q];
+      const bool crosses = own.owner(g) != own.owner(o);
+      crossing += crosses;
+      ASSERT_EQ(seen_foreign[q], crosses ? 1 : 0) << q;
+      if (crosses) {
+        const auto& fq = own.foreign[own.owner(o)].q;
+        EXPECT_TRUE(std::binary_search(fq.begin(), fq.end(), static_cast<std::int32_t>(q))) << q;
+      }
+    }
+    EXPECT_GT(crossing, 10) << tn;  // else the test would test little
+  }
+  EXPECT_GT(crossing_images, 10);
+}
+
+TEST(ThreadOwnership, ListOutOfGeneratorOrderHasNoForeignPairs) {
+  const long n = 500;
+  PairList pl = random_list(n, 9);
+  std::reverse(pl.a.begin(), pl.a.end());
+  std::reverse(pl.b.begin(), pl.b.end());
+  std::reverse(pl.image.begin(), pl.image.end());
+  ThreadOwnership own;
+  own.build(pl, n, 2);
+  EXPECT_FALSE(own.ordered);
+  EXPECT_EQ(own.foreign[0].size() + own.foreign[1].size(), 0u);
+}
+
+// A restored list out of generator order (the engine never builds one) is
+// evaluated by thread 0 alone: on 2 and 3 threads the same bits as on one.
+TEST(ThreadOwnership, RestoredListOutOfOrderGivesTheOneThreadBits) {
+  const Material m = test::soft_material(0.3);
+  const PairTable table = test::single_species_table(m, 4.1e-6);
+  const Particles p = test::random_gas(400, 1.2e-3, 0.015, 0.03, 0.3, 11);
+  EngineConfig cfg;
+  cfg.dt = 2e-6;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, -200};
+  const Wedge wd;
+  WallSet walls = test::cylinder_walls(0.015);
+  walls.floors[0].omega_inner = walls.floors[0].omega_outer = 5;
+  const int saved_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Engine e(p, walls, wd, table, cfg);
+  e.run(6000);
+  // Just after a rebuild, so that the next steps keep the restored list.
+  for (const long r = e.rebuilds(); e.rebuilds() == r;) e.step();
+  DataBundle reversed = e.save();
+  for (const char* k : {"engine/pair_a", "engine/pair_b", "engine/pair_image"}) {
+    auto& v = reversed.i64.at(k);
+    std::reverse(v.begin(), v.end());
+  }
+  for (const char* k : {"engine/pair_history", "engine/pair_force", "engine/pair_nxf"}) {
+    auto& v = reversed.f64.at(k);  // Vec3 arrays: x, y, z per pair
+    const std::size_t np = v.size() / 3;
+    std::vector<double> r(v.size());
+    for (std::size_t q = 0; q < np; ++q)
+      for (int c = 0; c < 3; ++c) r[3 * q + c] = v[3 * (np - 1 - q) + c];
+    v.swap(r);
+  }
+  std::reverse(reversed.f64.at("engine/pair_overlap").begin(), reversed.f64.at("engine/pair_overlap").end());
+  // Few enough steps that the restored list is used throughout.
+  const long steps = 10;
+  Engine one(p, walls, wd, table, cfg);
+  one.restore(reversed);
+  const long rebuilds = one.rebuilds();
+  one.run(steps);
+  ASSERT_EQ(one.rebuilds(), rebuilds) << "the restored list was replaced: the test would test little";
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    Engine many(p, walls, wd, table, cfg);
+    many.restore(reversed);
+    many.run(steps);
+    EXPECT_EQ(many.digest(), one.digest()) << threads << " threads";
+  }
+  omp_set_num_threads(saved_threads);
+}
+
+}  // namespace
+}  // namespace shz
