@@ -178,6 +178,22 @@ for w in $WORKLOADS; do
     rb=$(sz_rate "$pb" "$STEPS" 1) || die "$w: cannot read $pb"
     sum=$(python3 -c "import sys; print('%.6g' % (float(sys.argv[1]) + float(sys.argv[2])))" "${ra%% *}" "${rb%% *}")
     record "$w" szpair 2 "$rep" "$sum" "$SZN" "a=${ra%% *},b=${rb%% *}" "$pa"
+    # Each vCPU alone (1 thread pinned with taskset): on a VM the two need
+    # not be equally fast (a busy neighbour on a shared physical core or
+    # cache), and then even perfect 2-thread scaling reaches only
+    # (vCPU 0 + vCPU 1) / the faster one.
+    if command -v taskset > /dev/null && [ "$(nproc)" -ge 2 ]; then
+      for c in 0 1; do
+        out="$L/shearzone-$w-cpu$c-r$rep.json"
+        echo "compare.sh: $w: shearzone, 1 thread pinned to CPU $c, repeat $rep" >&2
+        rc=0
+        OMP_NUM_THREADS=1 taskset -c "$c" "$SZ" bench "$cfg" --steps "$STEPS" --threads 1 --json --state "$WORK/$w.h5" \
+          > "$out" 2> "${out%.json}.stderr" || rc=$?
+        [ $rc -eq 0 ] || die "$w: the 1-thread run pinned to CPU $c failed (exit $rc); see $out"
+        r=$(sz_rate "$out" "$STEPS" 1) || die "$w: cannot read $out"
+        record "$w" szcpu "$c" "$rep" "${r%% *}" "$SZN" "taskset -c $c" "$out"
+      done
+    fi
   done
 
   [ "$SKIP_PEERS" = 1 ] && continue
@@ -233,7 +249,7 @@ runs = {}
 for w, code, units, rep, rate, n, extra, log in rows:
     runs.setdefault(w, {}).setdefault("%s%s" % (code, units), []).append(
         {"repeat": int(rep), "particle_steps_per_second": float(rate), "particles": int(n), "info": extra, "log": log})
-cols = ["shearzone1", "shearzone2", "szpair2", "lammps1", "lammps2", "liggghts1", "liggghts2"]
+cols = ["shearzone1", "shearzone2", "szpair2", "szcpu0", "szcpu1", "lammps1", "lammps2", "liggghts1", "liggghts2"]
 best = {w: {c: max((r["particle_steps_per_second"] for r in runs[w].get(c, [])), default=None) for c in cols}
         for w in runs}
 
@@ -259,6 +275,14 @@ for w in workloads:
         ratio(b["shearzone2"], b["lammps2"]), ratio(b["shearzone1"], b["liggghts1"]),
         ratio(b["shearzone2"], b["liggghts2"]), ratio(b["shearzone2"], b["shearzone1"]),
         ratio(b["szpair2"], b["shearzone1"])))
+if any(best[w]["szcpu0"] for w in workloads):
+    out.append("")
+    out.append("| workload | 1 thread on vCPU 0 | 1 thread on vCPU 1 | slower / faster | (vCPU 0 + vCPU 1) / faster |")
+    out.append("|---|---:|---:|---:|---:|")
+    for w in workloads:
+        c0, c1 = best[w]["szcpu0"], best[w]["szcpu1"]
+        if c0 and c1:
+            out.append("| %s | %s | %s | %.2f | %.2f |" % (w, fmt(c0), fmt(c1), min(c0, c1) / max(c0, c1), (c0 + c1) / max(c0, c1)))
 out.append("")
 out.append("Issue #6 reference (another machine): hard LAMMPS 3.2 M / 5.7 M, LIGGGHTS 2.8 M / 4.6 M; "
            "soft LAMMPS 2.7 M / 4.8 M, LIGGGHTS 2.3 M / 3.4 M (1 / 2 procs).")
@@ -269,6 +293,8 @@ out.append("- shearzone: %s; LAMMPS: %s (bench/lammps/anchor.in); LIGGGHTS: %s (
            % (E["SZV"], E["LMPV"] or "?", E["LIGV"] or "?", E["MPIV"] or "?"))
 out.append("- ceiling/sz1: two independent 1-thread shearzone runs at once, their summed rate over one run alone "
            "(best of %s): what perfect 2-thread scaling could reach on this machine" % E["REPEAT"])
+out.append("- vCPU table: one 1-thread run pinned to each vCPU (taskset), best of %s; the last column is what perfect "
+           "2-thread scaling could reach over a 1-thread run on the faster vCPU" % E["REPEAT"])
 out.append("- peers: particle-steps/s = atoms x steps / \"Loop time\"; 2 = mpirun -np 2. shearzone: `shearzone bench --json`, "
            "2 = 2 OpenMP threads. Same bed (shearzone's settled state), same dt and skin.")
 try:
