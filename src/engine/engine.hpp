@@ -55,7 +55,7 @@ struct PhaseTimes {
   double drift = 0;       // half kick + drift + displacement check
   double neighbour = 0;   // pair-list rebuilds (wrap, sort, binning, list)
   double pairs = 0;       // pair contact loop (contact law, new histories)
-  double particles = 0;   // gather, walls, gravity, second half kick
+  double particles = 0;   // walls, gravity, second half kick
   long steps = 0;
   double total() const { return drift + neighbour + pairs + particles; }
 };
@@ -123,7 +123,7 @@ class Engine {
  private:
   void rebuild();
   // Pair forces (tangential springs advanced by pair_dt), then per particle:
-  // gather, walls (springs advanced by wall_dt), gravity, damping and the
+  // walls (springs advanced by wall_dt), gravity, damping and the
   // half kick v += h F / m. forces_and_kick opens a parallel region;
   // forces_body is its content, to be called by every thread of a team as the
   // last work of the region (its last loop has no barrier of its own).
