@@ -22,6 +22,7 @@
 #include "io/config_loader.hpp"
 #include "io/config_text.hpp"
 #include "io/json_io.hpp"
+#include "io/runtime_env.hpp"
 
 namespace shz::cli::study {
 
@@ -483,6 +484,9 @@ double case_cost(const StudySpec& s, const StudyCase& c) {
 
 int available_cpus() {
   cpu_set_t set;
+  // With OMP_PROC_BIND / OMP_PLACES libgomp has bound this thread to one
+  // place; the places together are the process's CPUs (io/runtime_env.hpp).
+  if (io::cpus_of_all_places(set)) return CPU_COUNT(&set);
   CPU_ZERO(&set);
   if (sched_getaffinity(0, sizeof set, &set) == 0) {
     const int n = CPU_COUNT(&set);

@@ -31,6 +31,7 @@
 #include "cli/study.hpp"
 #include "io/config_loader.hpp"
 #include "io/progress.hpp"
+#include "io/runtime_env.hpp"
 
 extern char** environ;
 
@@ -156,10 +157,16 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   argv.push_back(nullptr);
   for (auto& x : e) envp.push_back(x.data());
   envp.push_back(nullptr);
+  // The child starts on every CPU of the study's mask, not on the one
+  // place libgomp bound this thread to (io/runtime_env.hpp); computed here,
+  // since between fork and exec only system calls are safe.
+  cpu_set_t all_cpus;
+  const bool widen = io::cpus_of_all_places(all_cpus);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
+    if (widen) sched_setaffinity(0, sizeof all_cpus, &all_cpus);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(kExitInterrupted);
     struct sigaction dfl {};
@@ -185,6 +192,11 @@ std::vector<std::string> child_env(int threads) {
   std::vector<std::string> env;
   for (char** p = environ; p && *p; ++p) {
     if (std::strncmp(*p, "OMP_NUM_THREADS=", 16) == 0) continue;
+    // Binding each of several cases at once to the same places would stack
+    // them on the first CPUs (docs/study.md).
+    if (std::strncmp(*p, "OMP_PROC_BIND=", 14) == 0 || std::strncmp(*p, "OMP_PLACES=", 11) == 0 ||
+        std::strncmp(*p, "GOMP_CPU_AFFINITY=", 18) == 0)
+      continue;
     env.emplace_back(*p);
   }
   env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));

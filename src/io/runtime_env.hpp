@@ -15,12 +15,43 @@
 //   system leaves them to madvise (Debian's default is "always"): fewer TLB
 //   misses on the particle and pair arrays, -15 to -25 % neighbour-search time.
 // An explicit user setting of any of these variables is respected.
+//
+// Thread binding (OMP_PROC_BIND, OMP_PLACES) is the user's to ask for, with
+// one catch handled here: libgomp binds the initial thread to the first place
+// as the library loads, before main, and a process exec'd or forked from that
+// thread inherits the one place as its whole CPU mask. Re-executed so, every
+// thread of the run shared one CPU (seen: OMP_PROC_BIND=true, 2 threads, both
+// on CPU 0, 2 threads slower than 1).
+#include <omp.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace shz::io {
+
+// The CPUs of every OpenMP place: the process's mask as libgomp found it at
+// start (or the user's OMP_PLACES within it). False without places (no
+// binding asked for), and then nothing was bound.
+inline bool cpus_of_all_places(cpu_set_t& set) {
+  CPU_ZERO(&set);
+  const int places = omp_get_num_places();
+  for (int p = 0; p < places; ++p) {
+    std::vector<int> ids(static_cast<std::size_t>(std::max(0, omp_get_place_num_procs(p))));
+    omp_get_place_proc_ids(p, ids.data());
+    for (const int id : ids)
+      if (id >= 0 && id < CPU_SETSIZE) CPU_SET(id, &set);
+  }
+  return CPU_COUNT(&set) > 0;
+}
+// Undoes libgomp's binding of the calling (initial) thread before an exec.
+inline void unbind_from_first_place() {
+  cpu_set_t set;
+  if (cpus_of_all_places(set)) sched_setaffinity(0, sizeof set, &set);  // on failure: keep the narrower mask
+}
 
 inline void reexec_with_runtime_defaults(char** argv) {
   if (std::getenv("SHEARZONE_NO_REEXEC") != nullptr) return;
@@ -35,6 +66,7 @@ inline void reexec_with_runtime_defaults(char** argv) {
   }
   if (!changed) return;
   setenv("SHEARZONE_NO_REEXEC", "1", 1);
+  unbind_from_first_place();
   execv("/proc/self/exe", argv);  // on failure just continue with the defaults
 }
 

@@ -130,3 +130,29 @@ TEST(BenchCommand, RejectsNegativeSteps) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--steps"), std::string::npos) << r.out;
 }
+
+// Thread binding asked for by the user (OMP_PROC_BIND, OMP_PLACES) keeps
+// every CPU: libgomp binds the starting thread to the first place as it
+// loads, and shearzone's re-execution (io/runtime_env.hpp) used to inherit
+// that one CPU as its whole mask, so both threads ran on CPU 0 ("cores" is
+// omp_get_num_procs(), the CPUs of the re-executed process's mask). Needs
+// a machine with 2 CPUs or more.
+TEST(BenchCommand, ThreadBindingKeepsEveryCpu) {
+  const std::string dir = fresh_dir("bench_bind");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  const nlohmann::json plain = bench_json("--steps 20 --threads 2 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  const int cores = plain["cores"].get<int>();
+  if (cores < 2) GTEST_SKIP() << "one CPU: binding cannot narrow the mask";
+  setenv("OMP_PROC_BIND", "true", 1);
+  setenv("OMP_PLACES", "cores", 1);
+  const nlohmann::json bound = bench_json("--steps 20 --threads 2 --state " + state, code);
+  unsetenv("OMP_PROC_BIND");
+  unsetenv("OMP_PLACES");
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(bound["cores"].get<int>(), cores);
+  EXPECT_EQ(bound["digest"].get<std::string>(), plain["digest"].get<std::string>());
+  fs::remove_all(dir);
+}
