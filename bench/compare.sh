@@ -277,12 +277,21 @@ for w in workloads:
         ratio(b["szpair2"], b["shearzone1"])))
 if any(best[w]["szcpu0"] for w in workloads):
     out.append("")
-    out.append("| workload | 1 thread on vCPU 0 | 1 thread on vCPU 1 | slower / faster | (vCPU 0 + vCPU 1) / faster |")
-    out.append("|---|---:|---:|---:|---:|")
+    # Per repeat, not the best of each column: the two pinned runs of one
+    # repeat follow each other, so they share the VM's phase; the best of
+    # each column can come from different repeats and phases.
+    out.append("| workload | repeat | 1 thread on vCPU 0 | 1 thread on vCPU 1 | slower / faster | (vCPU 0 + vCPU 1) / faster |")
+    out.append("|---|---:|---:|---:|---:|---:|")
     for w in workloads:
-        c0, c1 = best[w]["szcpu0"], best[w]["szcpu1"]
-        if c0 and c1:
-            out.append("| %s | %s | %s | %.2f | %.2f |" % (w, fmt(c0), fmt(c1), min(c0, c1) / max(c0, c1), (c0 + c1) / max(c0, c1)))
+        by_rep = {}
+        for c in (0, 1):
+            for r in runs[w].get("szcpu%d" % c, []):
+                by_rep.setdefault(r["repeat"], {})[c] = r["particle_steps_per_second"]
+        for rep in sorted(by_rep):
+            c0, c1 = by_rep[rep].get(0), by_rep[rep].get(1)
+            if c0 and c1:
+                out.append("| %s | %d | %s | %s | %.2f | %.2f |" % (w, rep, fmt(c0), fmt(c1), min(c0, c1) / max(c0, c1),
+                                                             (c0 + c1) / max(c0, c1)))
 out.append("")
 out.append("Issue #6 reference (another machine): hard LAMMPS 3.2 M / 5.7 M, LIGGGHTS 2.8 M / 4.6 M; "
            "soft LAMMPS 2.7 M / 4.8 M, LIGGGHTS 2.3 M / 3.4 M (1 / 2 procs).")
@@ -293,8 +302,8 @@ out.append("- shearzone: %s; LAMMPS: %s (bench/lammps/anchor.in); LIGGGHTS: %s (
            % (E["SZV"], E["LMPV"] or "?", E["LIGV"] or "?", E["MPIV"] or "?"))
 out.append("- ceiling/sz1: two independent 1-thread shearzone runs at once, their summed rate over one run alone "
            "(best of %s): what perfect 2-thread scaling could reach on this machine" % E["REPEAT"])
-out.append("- vCPU table: one 1-thread run pinned to each vCPU (taskset), best of %s; the last column is what perfect "
-           "2-thread scaling could reach over a 1-thread run on the faster vCPU" % E["REPEAT"])
+out.append("- vCPU table: one 1-thread run pinned to each vCPU (taskset), one after the other, per repeat; the last "
+           "column is what perfect 2-thread scaling could reach over a 1-thread run on the faster vCPU in that repeat")
 out.append("- peers: particle-steps/s = atoms x steps / \"Loop time\"; 2 = mpirun -np 2. shearzone: `shearzone bench --json`, "
            "2 = 2 OpenMP threads. Same bed (shearzone's settled state), same dt and skin.")
 try:
