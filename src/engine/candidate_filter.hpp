@@ -12,7 +12,7 @@
 // at a time on AVX-512, picked together with the pair kernel. Why the wide
 // one: about 53 items are tested per particle and 1 in 12 passes; one at a
 // time the test took ~45 instructions per item, and the search was most of a
-// rebuild (cachegrind on the R75 scaling bed, docs/performance.md).
+// rebuild (cachegrind on the R75 scaling bed, docs/performance-history.md).
 #include <cstdint>
 #include <vector>
 

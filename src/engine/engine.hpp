@@ -31,7 +31,7 @@ struct EngineConfig {
   // From this many particles on, the pair loop prefetches the particles'
   // data ahead of itself (PairKernelArgs::prefetch): speed only, no bit
   // changes. Measured in-process on the AMD EPYC VM, pair loop with /
-  // without (docs/performance.md, "Scaling"): 1.19 / 1.06 (1 / 2 threads)
+  // without (docs/performance-history.md, "Scaling"): 1.19 / 1.06 (1 / 2 threads)
   // at 22 000 particles, 1.22 at 45 000, 1.30 / 1.19 at 90 000, 1.31 / 1.31
   // at 200 000, where the particles' data exceed the last-level cache; but
   // 0.98-0.99 / 0.96 on the soft anchor (27 000 particles, 23 MB, cached)

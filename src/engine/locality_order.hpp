@@ -9,7 +9,7 @@
 // pair loop reads the partners' positions, velocities and spins far from
 // where it is. In the 90 000-particle scaling bed 38 % of the pairs joined
 // particles more than 2048 indices apart in that order, 4.5 % along the
-// Morton curve (docs/performance.md, "What changed in this round").
+// Morton curve (docs/performance-history.md).
 #include <algorithm>
 #include <cstdint>
 #include <utility>

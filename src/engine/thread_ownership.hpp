@@ -24,7 +24,7 @@
 // other side's share gathered from stored results: the gather needed a
 // per-particle table of pairs (12 B per particle and 8 per pair, rebuilt with
 // the list) and made ~1 500 particles per step of the hard anchor change
-// cores between the scatter and the integration (docs/performance.md, "Two
+// cores between the scatter and the integration (docs/performance-history.md, "Two
 // threads"); the foreign pairs are ~2 % of the list in a freshly sorted bed
 // (~1 000 of 56 000 on the hard anchor), up to ~8 % long after a re-sort.
 #include <cstdint>

@@ -10,7 +10,7 @@
 //   GOMP_SPINCOUNT=3000, keeps most barriers awake: +3 to +22 % on
 //   2 threads idle (4 of 4 interleaved pairs, hard anchor), and on a loaded
 //   machine it is as fast as passive waiting while 30000 spins halve the speed
-//   (docs/performance.md, "Threads").
+//   (docs/performance-history.md, "Threads").
 // - Transparent huge pages for the heap (glibc.malloc.hugetlb=1) where the
 //   system leaves them to madvise (Debian's default is "always"): fewer TLB
 //   misses on the particle and pair arrays, -15 to -25 % neighbour-search time.
