@@ -119,6 +119,10 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
 
 // Number of CPUs this process may run on (affinity mask).
 int available_cpus();
+// The environment of a case's child process: this process's, with
+// OMP_NUM_THREADS=threads and without OMP_PROC_BIND, OMP_PLACES and
+// GOMP_CPU_AFFINITY (several cases bound to the same places would stack).
+std::vector<std::string> child_env(int threads);
 // Absolute path of the running shearzone binary.
 std::string self_exe();
 

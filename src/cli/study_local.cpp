@@ -188,6 +188,8 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   return pid;
 }
 
+}  // namespace
+
 std::vector<std::string> child_env(int threads) {
   std::vector<std::string> env;
   for (char** p = environ; p && *p; ++p) {
@@ -202,6 +204,8 @@ std::vector<std::string> child_env(int threads) {
   env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));
   return env;
 }
+
+namespace {
 
 std::vector<std::string> child_args(const StudySpec& s, const StudyCase& c, const CasePlan& p, int threads) {
   std::vector<std::string> a;

@@ -3,7 +3,9 @@
 // locally, interrupted, resumed, and run again as two --case-index tasks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "cli/study.hpp"
@@ -486,3 +488,29 @@ TEST(StudySlow, CaseIndexTasksThenCollectGiveTheLocalTables) {
 
 }  // namespace
 }  // namespace shz::test
+
+// A case's child gets the thread count it was given and no thread binding
+// (several cases bound to the same places would all start on the first
+// CPUs, docs/study.md); everything else passes through.
+TEST(StudyLocal, ChildEnvironmentSetsThreadsAndDropsBinding) {
+  setenv("OMP_PROC_BIND", "true", 1);
+  setenv("OMP_PLACES", "cores", 1);
+  setenv("GOMP_CPU_AFFINITY", "0-1", 1);
+  setenv("OMP_NUM_THREADS", "7", 1);
+  setenv("SHZ_TEST_PASSES_THROUGH", "yes", 1);
+  const std::vector<std::string> env = shz::cli::study::child_env(3);
+  unsetenv("OMP_PROC_BIND");
+  unsetenv("OMP_PLACES");
+  unsetenv("GOMP_CPU_AFFINITY");
+  unsetenv("OMP_NUM_THREADS");
+  unsetenv("SHZ_TEST_PASSES_THROUGH");
+  const auto count = [&](const std::string& prefix) {
+    return std::count_if(env.begin(), env.end(), [&](const std::string& e) { return e.rfind(prefix, 0) == 0; });
+  };
+  EXPECT_EQ(count("OMP_PROC_BIND="), 0);
+  EXPECT_EQ(count("OMP_PLACES="), 0);
+  EXPECT_EQ(count("GOMP_CPU_AFFINITY="), 0);
+  EXPECT_EQ(count("OMP_NUM_THREADS="), 1);
+  EXPECT_NE(std::find(env.begin(), env.end(), "OMP_NUM_THREADS=3"), env.end());
+  EXPECT_NE(std::find(env.begin(), env.end(), "SHZ_TEST_PASSES_THROUGH=yes"), env.end());
+}
