@@ -61,6 +61,19 @@ inline bool wall_rotates(const WallSet& ws, int wi, const Vec3& point) {
   return ws.cylinders[wi - nf].omega != 0.0;
 }
 
+// The pair kernel's list arrays pointed at `list`: the engine's PairList or a
+// thread's ThreadOwnership::Foreign (the same arrays).
+template <class List>
+void point_at_list(PairKernelArgs& g, List& list) {
+  g.a = list.a.data();
+  g.b = list.b.data();
+  g.image = list.image.data();
+  g.force = list.force.data();
+  g.nxf = list.nxf.data();
+  g.history = list.history.data();
+  g.overlap = list.overlap.data();
+}
+
 }  // namespace
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
@@ -523,13 +536,6 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   const double damp = cfg_.damping;
   // Raw pointers: the loops below are the hot path, and this spares the
   // compiler from reloading vector bounds after every store.
-  const std::int32_t* pa = pairs_.a.data();
-  const std::int32_t* pb = pairs_.b.data();
-  const std::int8_t* pimg = pairs_.image.data();
-  Vec3* pforce = pairs_.force.data();
-  Vec3* pnxf = pairs_.nxf.data();
-  Vec3* phist = pairs_.history.data();
-  double* pover = pairs_.overlap.data();
   const Vec3* x = p_.x.data();
   Vec3* v = p_.v.data();
   Vec3* w = p_.w.data();
@@ -556,13 +562,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   // Pair forces (engine/pair_kernel.hpp): xi for every pair, the contact law
   // for touching ones, scattered as above.
   PairKernelArgs args;
-  args.a = pa;
-  args.b = pb;
-  args.image = pimg;
-  args.force = pforce;
-  args.nxf = pnxf;
-  args.history = phist;
-  args.overlap = pover;
+  point_at_list(args, pairs_);
   args.x = x;
   args.v = v;
   args.w = w;
@@ -587,13 +587,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     // Foreign pairs below this thread's own, its own, foreign pairs above.
     ThreadOwnership::Foreign& fp = own_.foreign[tid];
     PairKernelArgs fa = args;
-    fa.a = fp.a.data();
-    fa.b = fp.b.data();
-    fa.image = fp.image.data();
-    fa.history = fp.history.data();
-    fa.force = fp.force.data();
-    fa.nxf = fp.nxf.data();
-    fa.overlap = fp.overlap.data();
+    point_at_list(fa, fp);
     fa.store_results = false;
     if (fp.below > 0) pair_fn_(fa, 0, fp.below);
     pair_fn_(args, own_.pair_cut[tid], own_.pair_cut[tid + 1]);

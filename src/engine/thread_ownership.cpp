@@ -64,9 +64,10 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     }
     last_g = g;
     while (t < tn && g >= cut[t]) pair_cut[t++] = q;
+    // g's owner is t - 1: the last range whose start is at most g.
     const std::int32_t other = g == pl.a[q] ? pl.b[q] : pl.a[q];
     const long to = owner(other);
-    if (to != owner(g)) foreign[to].q.push_back(static_cast<std::int32_t>(q));
+    if (to != t - 1) foreign[to].q.push_back(static_cast<std::int32_t>(q));
   }
   for (int k = 0; k < tn; ++k) {
     Foreign& f = foreign[k];
