@@ -49,6 +49,31 @@ struct CellGrid {
   std::int32_t index(const Vec3& p) const { return (cz(p.z) * ny + cy(p.y)) * nx + cx(p.x); }
   std::int32_t count() const { return nx * ny * nz; }
 
+  // The binned items (start: bin's counting-sort offsets) of the 3x3x3 cells
+  // around cell (x, y, z), as runs [runs[2k], runs[2k + 1]), k < the count
+  // returned: the cells x-1, x, x+1 of a row are consecutive, so each of the
+  // (up to) 9 rows is one run, in the order of the cells and of their items.
+  // *n_items: the runs' total length.
+  int stencil_runs(const std::int32_t* start, int x, int y, int z, int runs[18], int* n_items) const {
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, nx - 1);
+    int n_runs = 0, total = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int zz = z + dz;
+      if (zz < 0 || zz >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= ny) continue;
+        const int row = (zz * ny + yy) * nx;
+        runs[2 * n_runs] = start[row + x0];
+        runs[2 * n_runs + 1] = start[row + x1 + 1];
+        total += runs[2 * n_runs + 1] - runs[2 * n_runs];
+        ++n_runs;
+      }
+    }
+    *n_items = total;
+    return n_runs;
+  }
+
   // Counting sort of items by cell: start[c]..start[c+1] index into `items`.
   void bin(const std::vector<Vec3>& pts, std::vector<std::int32_t>& start, std::vector<std::int32_t>& items) const {
     static const std::vector<Vec3> none;

@@ -393,24 +393,8 @@ void Engine::rebuild() {
       cq.free = p_.motion[i] == kFree;
       cq.id = p_.id[i];
       cq.i = static_cast<std::int32_t>(i);
-      const int cx = g.cx(xi.x), cy = g.cy(xi.y), cz = g.cz(xi.z);
-      // Cells x-1, x, x+1 of a row are consecutive, so their items are one
-      // run, in the order of the cells and of their items.
-      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
-      int runs[18], n_runs = 0, total = 0;
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int z = cz + dz;
-        if (z < 0 || z >= g.nz) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int y = cy + dy;
-          if (y < 0 || y >= g.ny) continue;
-          const int row = (z * g.ny + y) * g.nx;
-          runs[2 * n_runs] = start[row + x0];
-          runs[2 * n_runs + 1] = start[row + x1 + 1];
-          total += runs[2 * n_runs + 1] - runs[2 * n_runs];
-          ++n_runs;
-        }
-      }
+      int runs[18], total = 0;
+      const int n_runs = g.stencil_runs(start, g.cx(xi.x), g.cy(xi.y), g.cz(xi.z), runs, &total);
       if (sel.size() < static_cast<std::size_t>(total)) sel.resize(static_cast<std::size_t>(total));
       const int m = filter(bv, cq, runs, n_runs, sel.data());
       for (int u = 0; u < m; ++u) {
