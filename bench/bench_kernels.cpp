@@ -20,7 +20,8 @@
 // (engine/locality_order.hpp); random velocities (+-1 mm/s) and spins
 // (+-1 rad/s). Its list holds the nearest neighbours: 6 per particle inside
 // the bed, 5.4-5.9 with its surface (half-list; a settled shear-cell bed
-// holds 4.4), ~3/4 of them touching (as there). Material B of SPEC §1 (E 5 MPa, nu 0.4, mu 0.2), dt 1e-5 s.
+// holds 4.4), ~3/4 of them touching (as there). Material B of SPEC §1 (E 5
+// MPa, nu 0.4, mu 0.2), dt 1e-5 s.
 //
 // Usage: build/bench_kernels [Google Benchmark options], e.g.
 //   build/bench_kernels --benchmark_filter=PairKernel/avx512
@@ -62,7 +63,28 @@ struct Bed {
   std::vector<Vec3> history, force, nxf;
   std::vector<double> overlap;
   double cut = 0;  // cell size of the neighbour search: 2 R_max + skin
+  // the neighbour search's grid, its binning (CellGrid::bin) and its items
+  CellGrid grid;
+  std::vector<std::int32_t> start, items;
+  BinnedItems binned;
 };
+
+// The particles of the bed of edge L (4 L^3) and back.
+constexpr long bed_size(long edge) { return 4 * edge * edge * edge; }
+int lattice_edge(long n) { return static_cast<int>(std::lround(std::cbrt(static_cast<double>(n) / 4))); }
+
+// The candidate test's query for particle i of the bed.
+CandidateQuery query_of(const Bed& bed, std::size_t i) {
+  CandidateQuery q;
+  q.x = bed.x[i].x;
+  q.y = bed.x[i].y;
+  q.z = bed.x[i].z;
+  q.radius = bed.radius[i];
+  q.skin = kSkin;
+  q.id = bed.id[i];
+  q.i = static_cast<std::int32_t>(i);
+  return q;
+}
 
 // The FCC bed of 4 L^3 particles described at the top.
 Bed make_bed(int L) {
@@ -99,22 +121,35 @@ Bed make_bed(int L) {
   bed.f.assign(n, {});
   bed.t.assign(n, {});
   bed.species.assign(n, 0);
-  // Pairs within R_i + R_j + skin, listed by the smaller index, in index order.
-  const CellGrid g = CellGrid::around(bed.x, bed.cut);
-  std::vector<std::int32_t> start, items;
-  g.bin(bed.x, start, items);
+  // The binned items of the neighbour search (Engine::rebuild: no images,
+  // every particle free).
+  bed.grid = CellGrid::around(bed.x, bed.cut);
+  bed.grid.bin(bed.x, bed.start, bed.items);
+  bed.binned.resize(bed.items.size());
+  for (std::size_t s = 0; s < bed.items.size(); ++s) {
+    const auto j = static_cast<std::size_t>(bed.items[s]);
+    bed.binned.x[s] = bed.x[j].x;
+    bed.binned.y[s] = bed.x[j].y;
+    bed.binned.z[s] = bed.x[j].z;
+    bed.binned.radius[s] = bed.radius[j];
+    bed.binned.id[s] = bed.id[j];
+    bed.binned.j[s] = static_cast<std::int32_t>(j);
+    bed.binned.image[s] = 0;
+    bed.binned.free[s] = 1;
+  }
+  // The list: the candidate test's pairs of each particle (within R_i + R_j
+  // + skin, listed by the smaller index), in index order.
+  const BinnedView bv(bed.binned);
+  std::vector<std::int32_t> sel;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& xi = bed.x[i];
+    const CandidateQuery q = query_of(bed, i);
     int runs[18], total = 0;
-    const int n_runs = g.stencil_runs(start.data(), g.cx(xi.x), g.cy(xi.y), g.cz(xi.z), runs, &total);
+    const int n_runs = bed.grid.stencil_runs(bed.start.data(), bed.grid.cx(q.x), bed.grid.cy(q.y),
+                                             bed.grid.cz(q.z), runs, &total);
+    sel.resize(static_cast<std::size_t>(total));
+    const int m = filter_candidates_scalar(bv, q, runs, n_runs, sel.data());
     std::vector<std::int32_t> partners;
-    for (int k = 0; k < n_runs; ++k)
-      for (int s = runs[2 * k]; s < runs[2 * k + 1]; ++s) {
-        const std::int32_t j = items[static_cast<std::size_t>(s)];
-        const double rc = bed.radius[i] + bed.radius[static_cast<std::size_t>(j)] + kSkin;
-        if (j > static_cast<std::int32_t>(i) && norm2(bed.x[static_cast<std::size_t>(j)] - xi) < rc * rc)
-          partners.push_back(j);
-      }
+    for (int u = 0; u < m; ++u) partners.push_back(bv.j[sel[static_cast<std::size_t>(u)]]);
     std::sort(partners.begin(), partners.end());
     for (std::int32_t j : partners) {
       bed.a.push_back(static_cast<std::int32_t>(i));
@@ -138,8 +173,6 @@ Bed& bed_of(int L) {
   beds.emplace_back(L, make_bed(L));
   return beds.back().second;
 }
-
-int lattice_edge(long n) { return static_cast<int>(std::lround(std::cbrt(static_cast<double>(n) / 4))); }  // of 4 L^3  // 4 L^3 particles
 
 void BM_PairKernel(benchmark::State& st, PairKernel kernel) {
   Bed& bed = bed_of(lattice_edge(st.range(0)));
@@ -187,39 +220,16 @@ void BM_PairKernel(benchmark::State& st, PairKernel kernel) {
 void BM_CandidateFilter(benchmark::State& st, CandidateFilterFn filter) {
   Bed& bed = bed_of(lattice_edge(st.range(0)));
   const std::size_t n = bed.x.size();
-  const CellGrid g = CellGrid::around(bed.x, bed.cut);
-  std::vector<std::int32_t> start, items;
-  g.bin(bed.x, start, items);
-  BinnedItems binned;
-  binned.resize(items.size());
-  for (std::size_t s = 0; s < items.size(); ++s) {
-    const auto j = static_cast<std::size_t>(items[s]);
-    binned.x[s] = bed.x[j].x;
-    binned.y[s] = bed.x[j].y;
-    binned.z[s] = bed.x[j].z;
-    binned.radius[s] = bed.radius[j];
-    binned.id[s] = bed.id[j];
-    binned.j[s] = static_cast<std::int32_t>(j);
-    binned.image[s] = 0;
-    binned.free[s] = 1;
-  }
-  const BinnedView bv(binned);
+  const CellGrid& g = bed.grid;
+  const BinnedView bv(bed.binned);
   std::vector<std::int32_t> sel(1024);
   long tested = 0, passed = 0;
   for (auto _ : st) {
     tested = passed = 0;
-    CandidateQuery q;
-    q.skin = kSkin;
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& xi = bed.x[i];
-      q.x = xi.x;
-      q.y = xi.y;
-      q.z = xi.z;
-      q.radius = bed.radius[i];
-      q.id = bed.id[i];
-      q.i = static_cast<std::int32_t>(i);
+      const CandidateQuery q = query_of(bed, i);
       int runs[18], total = 0;
-      const int n_runs = g.stencil_runs(start.data(), g.cx(xi.x), g.cy(xi.y), g.cz(xi.z), runs, &total);
+      const int n_runs = g.stencil_runs(bed.start.data(), g.cx(q.x), g.cy(q.y), g.cz(q.z), runs, &total);
       if (sel.size() < static_cast<std::size_t>(total)) sel.resize(static_cast<std::size_t>(total));
       passed += filter(bv, q, runs, n_runs, sel.data());
       tested += total;
@@ -234,7 +244,7 @@ void BM_CandidateFilter(benchmark::State& st, CandidateFilterFn filter) {
 // Beds of 4 L^3 particles for these L.
 constexpr long kEdges[] = {10, 13, 16, 20, 25, 30, 40};
 void sizes(benchmark::internal::Benchmark* b) {
-  for (long edge : kEdges) b->Arg(4 * edge * edge * edge);
+  for (long edge : kEdges) b->Arg(bed_size(edge));
 }
 
 void register_all() {
@@ -245,7 +255,7 @@ void register_all() {
     // the particles' prefetch (PairKernelArgs::prefetch) exists for the packed widths only
     for (long edge : kEdges)
       for (int pf : {0, 1})
-        if (pf == 0 || k != PairKernel::Scalar) b->Args({4 * edge * edge * edge, pf});
+        if (pf == 0 || k != PairKernel::Scalar) b->Args({bed_size(edge), pf});
   }
   benchmark::RegisterBenchmark("BM_CandidateFilter/scalar", BM_CandidateFilter, &filter_candidates_scalar)
       ->Apply(sizes)
