@@ -98,6 +98,12 @@ foreach(layer core contact geometry engine setup analysis io cli)
   endif()
 endforeach()
 
+# bench/compare_targets.py (issue #6's verdicts on a bench/compare.sh run),
+# on made-up runs.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME bench.compare_targets
+         COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB bsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)

@@ -18,8 +18,11 @@
 #      inputs made by bench/liggghts/prepare.py) on 1 process and mpirun -np 2;
 #      particle-steps/s = atoms * steps / "Loop time"
 # and prints a markdown table (also $WORK/compare.md) with the ratios, the
-# machine, the versions and the load average; raw numbers in $WORK/compare.json,
-# every run's output in $WORK/logs/. Any failed run stops it with exit status 1.
+# machine, the versions and the load average, then issue #6's targets checked
+# on this run (bench/compare_targets.py: measured, needed, met, and for each
+# one not met what limits it, from the run's own measurements); raw numbers in
+# $WORK/compare.json, the verdicts in $WORK/targets.json, every run's output
+# in $WORK/logs/. Any failed run stops it with exit status 1.
 #
 # LAMMPS and LIGGGHTS are installed with apt-get when missing (Debian's
 # `lammps` and `liggghts`); they are benchmark peers only, never shearzone
@@ -316,7 +319,13 @@ open(md_path, "w").write(text)
 json.dump({"steps": int(E["STEPS"]), "repeat": int(E["REPEAT"]), "machine": {"cpu": E["CPU"], "nproc": int(E["NPROC"]),
            "load_average_start": E["LOAD0"], "load_average_end": E["LOAD1"]},
            "versions": {"shearzone": E["SZV"], "lammps": E["LMPV"], "liggghts": E["LIGV"], "mpi": E["MPIV"]},
-           "best": best, "runs": runs}, open(json_path, "w"), indent=2)
+           "workloads": workloads, "best": best, "runs": runs}, open(json_path, "w"), indent=2)
 sys.stdout.write(text)
 EOF
-echo "compare.sh: table in $WORK/compare.md, raw numbers in $WORK/compare.json" >&2
+# Issue #6's targets on this run, and for each one not met what limits it
+# (the machine's 2-core ceiling, each vCPU alone, the phases of the step).
+targets=$(python3 bench/compare_targets.py "$WORK/compare.json" --json "$WORK/targets.json") \
+  || die "checking the targets failed (bench/compare_targets.py $WORK/compare.json)"
+printf '\n%s\n' "$targets" >> "$WORK/compare.md"
+printf '\n%s\n' "$targets"
+echo "compare.sh: table in $WORK/compare.md, raw numbers in $WORK/compare.json, targets in $WORK/targets.json" >&2
