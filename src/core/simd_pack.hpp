@@ -15,10 +15,40 @@
 // dependency for ~80 lines.
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 namespace shz {
+
+namespace simd_detail {
+// For a 4-lane compress (Pack<4>::compress_store) without AVX-512: per
+// lane mask (bit l: lane l kept), the lanes kept, in order, first. As int32
+// lane numbers for the 8 x 32-bit permute of 4 doubles (lane l is 32-bit
+// lanes 2l, 2l + 1), and as 32-bit lanes for the 4 x 32-bit one of 4 int32.
+// The lanes past the kept ones are don't-cares (0).
+constexpr int compress_lane(unsigned bits, int k) {
+  for (int l = 0; l < 4; ++l)
+    if ((bits >> l) & 1u) {
+      if (k == 0) return l;
+      --k;
+    }
+  return 0;
+}
+struct Compress4Tables {
+  alignas(32) std::int32_t d64[16][8];
+  alignas(16) std::int32_t d32[16][4];
+  constexpr Compress4Tables() : d64{}, d32{} {
+    for (unsigned b = 0; b < 16; ++b)
+      for (int k = 0; k < 4; ++k) {
+        d64[b][2 * k] = 2 * compress_lane(b, k);
+        d64[b][2 * k + 1] = 2 * compress_lane(b, k) + 1;
+        d32[b][k] = compress_lane(b, k);
+      }
+  }
+};
+inline constexpr Compress4Tables kCompress4{};
+}  // namespace simd_detail
 
 // The vector type of W doubles (GCC ignores a vector_size that depends on
 // a template parameter, so each width is spelled out).
@@ -78,9 +108,13 @@ struct Pack {
       return Pack((V)_mm512_mask_i32gather_pd(_mm512_setzero_pd(), (__mmask8)0xFF, (__m256i)idx, base, 8));
 #endif
     } else if constexpr (W == 4) {
-#if defined(__AVX2__)
-      return Pack((V)_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, (__m128i)idx,
-                                              _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8));
+#if defined(__AVX__)
+      // Four loads into halves and one insert, not vgatherdpd: the pair
+      // loop 1.12x (hard anchor) and 1.08-1.09x (soft) faster on AMD Zen 3, whose
+      // gathers are slow (in-process A/B, 1 thread; docs/performance.md).
+      const __m128d lo = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
+      const __m128d hi = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
+      return Pack((V)_mm256_insertf128_pd(_mm256_castpd128_pd256(lo), hi, 1));
 #endif
     }
     Pack r;
@@ -93,8 +127,10 @@ struct Pack {
       return (Index)_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, (__m256i)idx, _mm256_set1_epi32(-1), 4);
 #endif
     } else if constexpr (W == 4) {
-#if defined(__AVX2__)
-      return (Index)_mm_mask_i32gather_epi32(_mm_setzero_si128(), base, (__m128i)idx, _mm_set1_epi32(-1), 4);
+#if defined(__AVX__)
+      // Element loads, as for the doubles above (no change measured on a
+      // two-species bed: 0.8 %, within the noise).
+      return (Index)_mm_setr_epi32(base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]);
 #endif
     }
     Index r;
@@ -115,6 +151,11 @@ struct Pack {
       x = Pack((V)_mm512_permutex2var_pd(tx, _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), l2));
       y = Pack((V)_mm512_permutex2var_pd(ty, _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14), l2));
       z = Pack((V)_mm512_permutex2var_pd(tz, _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), l2));
+      return;
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX__)
+      records4(p, p + 3, p + 6, p + 9, x, y, z);
       return;
 #endif
     }
@@ -154,6 +195,16 @@ struct Pack {
       z = Pack((V)_mm512_permutex2var_pd(b, lo, d));
       return;
 #endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX__)
+      // 4 record loads and a transpose instead of 3 gathers. With the
+      // element loads above and the table compress below, the pair loop is
+      // 1.47x (hard anchor) and 1.33x (soft) faster on AMD Zen 3 (AVX2, no
+      // AVX-512; in-process A/B, 1 thread, docs/performance.md).
+      records4(base + 3 * static_cast<std::ptrdiff_t>(idx[0]), base + 3 * static_cast<std::ptrdiff_t>(idx[1]),
+               base + 3 * static_cast<std::ptrdiff_t>(idx[2]), base + 3 * static_cast<std::ptrdiff_t>(idx[3]), x, y, z);
+      return;
+#endif
     }
     const Index i = load_index(idx);
     const Index i3 = i + i + i;
@@ -161,6 +212,25 @@ struct Pack {
     y = gather(base + 1, i3);
     z = gather(base + 2, i3);
   }
+#if defined(__AVX__)
+  // x, y, z of the 3-double records at r0 .. r3 into lanes 0 .. 3: one
+  // masked load per record (lanes 0-2: the masked-off lane touches no
+  // memory, so a record at an array's end reads nothing past it), then a
+  // 4 x 4 transpose of which the fourth row is dropped.
+  static void records4(const double* r0, const double* r1, const double* r2, const double* r3, Pack& x, Pack& y,
+                       Pack& z) requires(W == 4) {
+    const __m256i m = _mm256_setr_epi64x(-1, -1, -1, 0);
+    const __m256d l0 = _mm256_maskload_pd(r0, m), l1 = _mm256_maskload_pd(r1, m);
+    const __m256d l2 = _mm256_maskload_pd(r2, m), l3 = _mm256_maskload_pd(r3, m);
+    const __m256d xz01 = _mm256_unpacklo_pd(l0, l1);  // x0 x1 z0 z1
+    const __m256d y01 = _mm256_unpackhi_pd(l0, l1);   // y0 y1 -  -
+    const __m256d xz23 = _mm256_unpacklo_pd(l2, l3);  // x2 x3 z2 z3
+    const __m256d y23 = _mm256_unpackhi_pd(l2, l3);   // y2 y3 -  -
+    x = Pack((V)_mm256_permute2f128_pd(xz01, xz23, 0x20));
+    y = Pack((V)_mm256_permute2f128_pd(y01, y23, 0x20));
+    z = Pack((V)_mm256_permute2f128_pd(xz01, xz23, 0x31));
+  }
+#endif
   // table[idx[l]] per lane for a table of at most W entries: a register
   // permute with AVX-512, a gather otherwise.
   static Pack lookup(const double* table, const Index& idx) {
@@ -213,6 +283,14 @@ struct Pack {
       _mm512_storeu_pd(dst, _mm512_maskz_compress_pd(static_cast<__mmask8>(bits), (__m512d)v));
       return;
 #endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX2__)
+      // A table permute (AVX2 has no compress) instead of the lane-by-lane
+      // copy through memory below.
+      const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(simd_detail::kCompress4.d64[bits & 15u]));
+      _mm256_storeu_ps(reinterpret_cast<float*>(dst), _mm256_permutevar8x32_ps(_mm256_castpd_ps((__m256d)v), perm));
+      return;
+#endif
     }
     alignas(64) double t[W];
     store(t);
@@ -233,6 +311,12 @@ struct Pack {
       const __m512i packed = _mm512_maskz_compress_epi32(static_cast<__mmask16>(bits), wide);
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst),
                           _mm512_mask_extracti64x4_epi64(_mm256_setzero_si256(), (__mmask8)0xFF, packed, 0));
+      return;
+#endif
+    } else if constexpr (W == 4) {
+#if defined(__AVX__)
+      const __m128i perm = _mm_load_si128(reinterpret_cast<const __m128i*>(simd_detail::kCompress4.d32[bits & 15u]));
+      _mm_storeu_ps(reinterpret_cast<float*>(dst), _mm_permutevar_ps(_mm_castsi128_ps((__m128i)idx), perm));
       return;
 #endif
     }
