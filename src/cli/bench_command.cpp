@@ -184,6 +184,7 @@ int run_bench(const BenchOptions& o) {
       {"steps", o.steps},
       {"threads", threads},
       {"kernel", pair_kernel_name(e.pair_kernel())},
+      {"prefetch_from", e.config().prefetch_from},
       {"wall_seconds", seconds},
       {"cpu_seconds", cpu},
       {"particle_steps_per_second", ps},

@@ -1,6 +1,7 @@
 #include "engine/engine.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -85,6 +86,10 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
   pair_fn_ = pair_kernel_function(kernel_);
   wall_fn_ = wall_kernel_function(kernel_);
   filter_fn_ = candidate_filter_function(kernel_);
+  if (cfg_.prefetch_from < 0) {
+    const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    cfg_.prefetch_from = l2 > 0 ? l2 / 32 : 32768;
+  }
 }
 
 void Engine::ensure_thread_scratch() {

@@ -30,13 +30,18 @@ struct EngineConfig {
   PairKernel kernel = PairKernel::Auto;
   // From this many particles on, the pair loop prefetches the particles'
   // data ahead of itself (PairKernelArgs::prefetch): speed only, no bit
-  // changes. Measured in-process on the AMD EPYC VM, pair loop with /
-  // without (docs/performance-history.md, "Scaling"): 1.19 / 1.06 (1 / 2 threads)
-  // at 22 000 particles, 1.22 at 45 000, 1.30 / 1.19 at 90 000, 1.31 / 1.31
-  // at 200 000, where the particles' data exceed the last-level cache; but
-  // 0.98-0.99 / 0.96 on the soft anchor (27 000 particles, 23 MB, cached)
-  // and 1.00 / 1.02 on the hard one (15 000).
-  long prefetch_from = 32768;
+  // changes. -1 (the default): once the pair loop's particle arrays (x, v,
+  // w, f, t and the radius: 128 B per particle) exceed 4 times the core's
+  // second-level cache, i.e. from L2 / 32 particles on (32 768 where the
+  // size is unknown); the engine stores the resolved value.
+  // Measured, in-process, pair loop with / without prefetch (docs/performance.md):
+  // AMD Zen 5 (L2 1 MiB: from 32 768 on), 1.19 / 1.06 (1 / 2 threads) faster at
+  // 22 000 particles, 1.22 at 45 000, 1.30 / 1.19 at 90 000, 1.31 / 1.31
+  // at 200 000, but 0.98-0.99 / 0.96 on the soft anchor (27 000 particles)
+  // and 1.00 / 1.02 on the hard one (15 000); AMD Zen 3 (L2 512 KiB: from
+  // 16 384 on), 1.16 faster on the soft anchor, 1.09 at 22 000 particles,
+  // 1.01 on the hard anchor.
+  long prefetch_from = -1;
 };
 
 struct EngineStats {
