@@ -132,6 +132,9 @@ int run_bench(const BenchOptions& o) {
 
   Engine e = make_engine(m);
   e.restore(bed.state);
+  // The bed's own digest, before the timed steps: tells apart, between two
+  // machines whose runs end on different digests, whether the beds differ.
+  const std::string bed_digest = e.digest();
   const long n = static_cast<long>(e.particles().size());
   const long r0 = e.rebuilds();
   e.reset_phase_times();
@@ -203,7 +206,7 @@ int run_bench(const BenchOptions& o) {
       {"engine_bytes_per_particle", n > 0 ? engine_bytes / n : 0.0},
       {"peak_rss_bytes_per_particle", n > 0 ? rss / n : 0.0},
       {"digest", e.digest()},
-      {"bed", {{"loaded_from_state", loaded}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
+      {"bed", {{"loaded_from_state", loaded}, {"digest", bed_digest}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
                {"settle_wall_seconds", bed.settle_seconds}, {"filling_height", bed.filling_height}}},
       {"omp_wait_policy", wp ? wp : "default"},
       {"gomp_spincount", spin ? spin : "default"},

@@ -59,6 +59,9 @@ TEST(BenchCommand, ReportsPhasesAndReusesTheBedAcrossThreadCounts) {
   EXPECT_TRUE(b["bed"]["loaded_from_state"].get<bool>());
   EXPECT_EQ(b["particles"].get<long>(), n);
   EXPECT_EQ(b["digest"].get<std::string>(), a["digest"].get<std::string>());
+  // The bed's digest: the same bed both times, and not the state 200 steps on.
+  EXPECT_EQ(b["bed"]["digest"].get<std::string>(), a["bed"]["digest"].get<std::string>());
+  EXPECT_NE(a["bed"]["digest"].get<std::string>(), a["digest"].get<std::string>());
   fs::remove_all(dir);
 }
 
