@@ -167,11 +167,11 @@ def scaling_limit(sz1, sz2, ceiling, r, pair_members, j1, j2):
     rows = phase_excess(j1, j2)
     lost = sorted(rows, key=lambda t: -t[3])
     total_lost = sum(t[3] for t in rows)
-    s1 = sum(t[1] for t in rows)
+    s1, s2 = sum(t[1] for t in rows), sum(t[2] for t in rows)
     parts.append("per phase, ms per step on 1 → 2 threads (time above an ideal halving): " + ", ".join(
         "%s %.3f → %.3f (%+.3f)" % (p.replace("_", " "), a, b, e) for p, a, b, e in lost) +
         "; %.3f ms per step above halving in all, which is what separates %.2f× from 2×" % (
-            total_lost, s1 / (0.5 * s1 + total_lost) if 0.5 * s1 + total_lost > 0 else 0.0))
+            total_lost, s1 / s2 if s2 > 0 else 0.0))
     return "; ".join(parts) + "."
 
 
