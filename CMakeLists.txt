@@ -57,6 +57,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/pair_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/candidate_filter_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/candidate_filter_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 endif()
 add_compile_options(-ffp-contract=off)
 

@@ -230,7 +230,7 @@ void BM_CandidateFilter(benchmark::State& st, CandidateFilterFn filter) {
       const CandidateQuery q = query_of(bed, i);
       int runs[18], total = 0;
       const int n_runs = g.stencil_runs(bed.start.data(), g.cx(q.x), g.cy(q.y), g.cz(q.z), runs, &total);
-      if (sel.size() < static_cast<std::size_t>(total)) sel.resize(static_cast<std::size_t>(total));
+      if (sel.size() < static_cast<std::size_t>(total + kSelPad)) sel.resize(static_cast<std::size_t>(total + kSelPad));
       passed += filter(bv, q, runs, n_runs, sel.data());
       tested += total;
     }
@@ -260,6 +260,10 @@ void register_all() {
   benchmark::RegisterBenchmark("BM_CandidateFilter/scalar", BM_CandidateFilter, &filter_candidates_scalar)
       ->Apply(sizes)
       ->Unit(benchmark::kMillisecond);
+  if (pair_kernel_supported(PairKernel::AVX2) && filter_candidates_w4_built())
+    benchmark::RegisterBenchmark("BM_CandidateFilter/avx2", BM_CandidateFilter, &filter_candidates_w4)
+        ->Apply(sizes)
+        ->Unit(benchmark::kMillisecond);
   if (pair_kernel_supported(PairKernel::AVX512) && filter_candidates_w8_built())
     benchmark::RegisterBenchmark("BM_CandidateFilter/avx512", BM_CandidateFilter, &filter_candidates_w8)
         ->Apply(sizes)

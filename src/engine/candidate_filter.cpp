@@ -16,10 +16,12 @@ void BinnedItems::resize(std::size_t n) {
 }
 
 CandidateFilterFn candidate_filter_function(PairKernel k) {
-  // pair_kernel_supported(AVX512) checked the CPU and that the pair kernel's
-  // file was built for it; this file is built alike.
+  // pair_kernel_supported checks the CPU and that the pair kernel's file was
+  // built for its instruction set; the filters' files are built alike.
   if (k == PairKernel::AVX512 && filter_candidates_w8_built() && pair_kernel_supported(PairKernel::AVX512))
     return filter_candidates_w8;
+  if (k == PairKernel::AVX2 && filter_candidates_w4_built() && pair_kernel_supported(PairKernel::AVX2))
+    return filter_candidates_w4;
   return filter_candidates_scalar;
 }
 

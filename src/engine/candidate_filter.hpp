@@ -7,12 +7,13 @@
 // or for a wedge image j != i and id_i <= id_j: every pair once), and when
 // not both are glued.
 //
-// It comes in two widths with the same results (the same IEEE operations per
-// item; only the comparisons take another form): one item at a time, and 8
-// at a time on AVX-512, picked together with the pair kernel. Why the wide
-// one: about 53 items are tested per particle and 1 in 12 passes; one at a
-// time the test took ~45 instructions per item, and the search was most of a
-// rebuild (cachegrind on the R75 scaling bed, docs/performance-history.md).
+// It comes in three widths with the same results (the same IEEE operations
+// per item; only the comparisons take another form): one item at a time, 4
+// at a time on AVX2 and 8 at a time on AVX-512, picked together with the
+// pair kernel. Why the wide ones: about 53 items are tested per particle and
+// 1 in 12 passes; one at a time the test took ~45 instructions per item, and
+// the search was most of a rebuild (cachegrind on the R75 scaling bed,
+// docs/performance-history.md).
 #include <cstdint>
 #include <vector>
 
@@ -60,8 +61,11 @@ struct CandidateQuery {
 
 // Runs k = 0 .. n_runs - 1 are [runs[2k], runs[2k + 1]). Writes the passing
 // items' positions t to sel[0 .. m) and returns m; sel has room for all the
-// runs' items. (One call per particle, not per run: the calls and the
-// broadcasts of the query were a tenth of the search.)
+// runs' items plus kSelPad (the 4-wide test stores a whole pack of 4
+// positions, kept ones first, and may write up to 3 past the last kept
+// one). (One call per particle, not per run: the calls and the broadcasts of
+// the query were a tenth of the search.)
+inline constexpr int kSelPad = 4;
 using CandidateFilterFn = int (*)(const BinnedView& b, const CandidateQuery& q, const int* runs, int n_runs,
                                   std::int32_t* sel);
 
@@ -88,9 +92,14 @@ inline int filter_candidates_scalar(const BinnedView& b, const CandidateQuery& q
 int filter_candidates_w8(const BinnedView& b, const CandidateQuery& q, const int* runs, int n_runs,
                          std::int32_t* sel);
 bool filter_candidates_w8_built();
+// 4 items at a time (candidate_filter_avx2.cpp); only where the CPU has AVX2
+// and the build compiled it (filter_candidates_w4_built).
+int filter_candidates_w4(const BinnedView& b, const CandidateQuery& q, const int* runs, int n_runs,
+                         std::int32_t* sel);
+bool filter_candidates_w4_built();
 
-// The 8-wide test for the AVX-512 pair kernel, the scalar one for the others
-// (k resolved: never Auto).
+// The 8-wide test for the AVX-512 pair kernel, the 4-wide one for the AVX2
+// kernel, the scalar one for the others (k resolved: never Auto).
 CandidateFilterFn candidate_filter_function(PairKernel k);
 
 }  // namespace shz

@@ -400,7 +400,7 @@ void Engine::rebuild() {
       cq.i = static_cast<std::int32_t>(i);
       int runs[18], total = 0;
       const int n_runs = g.stencil_runs(start, g.cx(xi.x), g.cy(xi.y), g.cz(xi.z), runs, &total);
-      if (sel.size() < static_cast<std::size_t>(total)) sel.resize(static_cast<std::size_t>(total));
+      if (sel.size() < static_cast<std::size_t>(total + kSelPad)) sel.resize(static_cast<std::size_t>(total + kSelPad));
       const int m = filter(bv, cq, runs, n_runs, sel.data());
       for (int u = 0; u < m; ++u) {
         const int t = sel[static_cast<std::size_t>(u)];

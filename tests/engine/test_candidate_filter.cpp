@@ -1,9 +1,10 @@
 // The neighbour search's candidate test (engine/candidate_filter.hpp): the
-// scalar test against its definition on hand-made items, and the 8-wide test
-// against the scalar one, item for item, on random runs of every length
-// (the masked tails), with wedge images, glued items and distances exactly
-// at the cut-off. The engine-level check is PairKernel.EveryWidthGivesTheScalarBits,
-// whose AVX-512 engine searches with the wide test.
+// scalar test against its definition on hand-made items, and the 8-wide
+// (AVX-512) and 4-wide (AVX2) tests against the scalar one, item for item,
+// on random runs of every length (the masked tails), with wedge images,
+// glued items and distances exactly at the cut-off. The engine-level check
+// is PairKernel.EveryWidthGivesTheScalarBits, whose AVX-512 and AVX2 engines
+// search with the wide tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,7 +45,7 @@ std::vector<std::int32_t> run_filter(CandidateFilterFn f, const BinnedItems& b, 
                                      const std::vector<int>& runs) {
   int total = 0;
   for (std::size_t k = 0; k < runs.size(); k += 2) total += runs[k + 1] - runs[k];
-  std::vector<std::int32_t> sel(static_cast<std::size_t>(total) + 1, -1);
+  std::vector<std::int32_t> sel(static_cast<std::size_t>(total + kSelPad), -1);
   const int m = f(BinnedView(b), q, runs.data(), static_cast<int>(runs.size() / 2), sel.data());
   sel.resize(static_cast<std::size_t>(m));
   return sel;
@@ -90,9 +91,8 @@ TEST(CandidateFilter, ScalarFollowsTheDefinition) {
   EXPECT_EQ(run_filter(filter_candidates_scalar, binned(nan_item), q, {0, 1}), (std::vector<std::int32_t>{0}));
 }
 
-TEST(CandidateFilter, WideTestGivesTheScalarLists) {
-  if (candidate_filter_function(PairKernel::AVX512) == filter_candidates_scalar)
-    GTEST_SKIP() << "no AVX-512 filter on this CPU or build";
+// A wide test against the scalar one on random items and runs.
+void expect_scalar_lists(CandidateFilterFn wide_filter) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> pos(-3.0, 3.0), rad(0.5, 1.2);
   std::uniform_int_distribution<int> small(0, 20);
@@ -124,13 +124,25 @@ TEST(CandidateFilter, WideTestGivesTheScalarLists) {
       runs.push_back(t0);
       runs.push_back(t0 + len);
     }
-    const auto wide = run_filter(filter_candidates_w8, b, q, runs);
+    const auto wide = run_filter(wide_filter, b, q, runs);
     const auto narrow = run_filter(filter_candidates_scalar, b, q, runs);
     EXPECT_EQ(wide, narrow) << "trial " << trial;
     passed += static_cast<long>(narrow.size());
   }
   // The comparison means something only if items pass and fail.
   EXPECT_GT(passed, 200);
+}
+
+TEST(CandidateFilter, EightWideTestGivesTheScalarLists) {
+  if (candidate_filter_function(PairKernel::AVX512) != filter_candidates_w8)
+    GTEST_SKIP() << "no AVX-512 filter on this CPU or build";
+  expect_scalar_lists(filter_candidates_w8);
+}
+
+TEST(CandidateFilter, FourWideTestGivesTheScalarLists) {
+  if (candidate_filter_function(PairKernel::AVX2) != filter_candidates_w4)
+    GTEST_SKIP() << "no AVX2 filter on this CPU or build";
+  expect_scalar_lists(filter_candidates_w4);
 }
 
 }  // namespace
