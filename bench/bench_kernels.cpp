@@ -192,7 +192,7 @@ void BM_PairKernel(benchmark::State& st, PairKernel kernel) {
   g.radius = bed.radius.data();
   g.species = bed.species.data();
   g.n_particles = static_cast<long>(bed.x.size());
-  g.prefetch = st.range(1) != 0;  // the engine prefetches from EngineConfig::prefetch_from particles on (L2 / 32)
+  g.prefetch = st.range(1) != 0;  // the engine times both ways on its bed (engine/prefetch_tuner.hpp)
   g.table = &pp;
   g.n_species = 1;
   g.dt = 1e-5;

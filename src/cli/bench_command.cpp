@@ -188,6 +188,12 @@ int run_bench(const BenchOptions& o) {
       {"threads", threads},
       {"kernel", pair_kernel_name(e.pair_kernel())},
       {"prefetch_from", e.config().prefetch_from},
+      // the pair loop's prefetch at the end of the run, and (prefetch_from =
+      // -1) the last timing trial's mean seconds per pair loop each way
+      {"prefetch",
+       {{"on", e.prefetching()}, {"tuned", e.config().prefetch_from < 0 && e.prefetch_tuner().tuned()},
+        {"trial_seconds_on", e.prefetch_tuner().mean_seconds(true)},
+        {"trial_seconds_off", e.prefetch_tuner().mean_seconds(false)}}},
       {"wall_seconds", seconds},
       {"cpu_seconds", cpu},
       {"particle_steps_per_second", ps},

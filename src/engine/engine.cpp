@@ -1,7 +1,6 @@
 #include "engine/engine.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -86,10 +85,6 @@ Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table,
   pair_fn_ = pair_kernel_function(kernel_);
   wall_fn_ = wall_kernel_function(kernel_);
   filter_fn_ = candidate_filter_function(kernel_);
-  if (cfg_.prefetch_from < 0) {
-    const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
-    cfg_.prefetch_from = l2 > 0 ? l2 / 32 : 32768;
-  }
 }
 
 void Engine::ensure_thread_scratch() {
@@ -209,6 +204,9 @@ void Engine::advance(bool store, bool drift_next) {
   } else {
     const double c3 = omp_get_wtime();
     phase_.pairs += pairs_done_clock_ - c1;
+    // Steps with a rebuild are left out of the trial: their pair loop
+    // follows the rebuild's passes over memory.
+    if (cfg_.prefetch_from < 0) prefetch_tuner_.record(pairs_done_clock_ - c1);
     phase_.particles += c3 - pairs_done_clock_;
     own_.rebalance(pairs_, n);
   }
@@ -294,6 +292,7 @@ void Engine::rebuild() {
   s.img_x.clear();
   const bool resorted = rebuilds_ % std::max(1, cfg_.sort_every) == 0;
   if (resorted) {
+    prefetch_tuner_.restart();  // a new memory order: time the prefetch on it again
     locality_order(p_.x, CellGrid::around(p_.x, cut_cell), s.order);
     p_.permute(s.order);
     // The kept histories follow their particles to the new indices.
@@ -558,7 +557,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   args.radius = radius;
   args.species = species;
   args.n_particles = n;
-  args.prefetch = n >= cfg_.prefetch_from;
+  args.prefetch = prefetching();
   args.table = table_.size() > 0 ? &table_.pair(0, 0) : nullptr;
   args.n_species = table_.size();
   args.rot_plus = rot_plus_;
@@ -851,6 +850,7 @@ DataBundle Engine::save() const {
 }
 
 void Engine::restore(const DataBundle& b) {
+  prefetch_tuner_.restart();  // other particles, another memory order
   Particles p;
   p.id = b.ints("engine/id");
   p.species = cast_vec<std::int32_t>(b.ints("engine/species"));

@@ -11,6 +11,7 @@
 #include "engine/candidate_filter.hpp"
 #include "engine/pair_kernel.hpp"
 #include "engine/pair_list.hpp"
+#include "engine/prefetch_tuner.hpp"
 #include "engine/particles.hpp"
 #include "engine/thread_ownership.hpp"
 #include "engine/wall_kernel.hpp"
@@ -28,19 +29,11 @@ struct EngineConfig {
   // SIMD width of the pair loop (engine/pair_kernel.hpp): speed only, every
   // choice gives the same bits. Auto: the widest this CPU supports.
   PairKernel kernel = PairKernel::Auto;
-  // From this many particles on, the pair loop prefetches the particles'
-  // data ahead of itself (PairKernelArgs::prefetch): speed only, no bit
-  // changes. -1 (the default): once the pair loop's particle arrays (x, v,
-  // w, f, t and the radius: 128 B per particle) exceed 4 times the core's
-  // second-level cache, i.e. from L2 / 32 particles on (32 768 where the
-  // size is unknown); the engine stores the resolved value.
-  // Measured, in-process, pair loop with / without prefetch (docs/performance.md):
-  // AMD Zen 5 (L2 1 MiB: from 32 768 on), 1.19 / 1.06 (1 / 2 threads) faster at
-  // 22 000 particles, 1.22 at 45 000, 1.30 / 1.19 at 90 000, 1.31 / 1.31
-  // at 200 000, but 0.98-0.99 / 0.96 on the soft anchor (27 000 particles)
-  // and 1.00 / 1.02 on the hard one (15 000); AMD Zen 3 (L2 512 KiB: from
-  // 16 384 on), 1.16 faster on the soft anchor, 1.09 at 22 000 particles,
-  // 1.01 on the hard anchor.
+  // Whether the pair loop prefetches the particles' data ahead of itself
+  // (PairKernelArgs::prefetch): speed only, no bit changes. -1 (the
+  // default): decided by timing the pair loop both ways on the bed at hand,
+  // again after every re-sort (engine/prefetch_tuner.hpp, which says why);
+  // n >= 0: always from n particles on (0: always), never below.
   long prefetch_from = -1;
 };
 
@@ -106,6 +99,13 @@ class Engine {
   long steps() const { return steps_; }
   long rebuilds() const { return rebuilds_; }
   PairKernel pair_kernel() const { return kernel_; }  // resolved (never Auto)
+  // Whether the next pair loop prefetches (EngineConfig::prefetch_from), and
+  // the timing trial behind it where it is tuned.
+  bool prefetching() const {
+    if (cfg_.prefetch_from >= 0) return static_cast<long>(p_.size()) >= cfg_.prefetch_from;
+    return prefetch_tuner_.current();
+  }
+  const PrefetchTuner& prefetch_tuner() const { return prefetch_tuner_; }
 
   EngineStats stats() const;
   const PhaseTimes& phase_times() const { return phase_; }
@@ -165,6 +165,7 @@ class Engine {
   ThreadOwnership own_;
   PhaseTimes phase_;
   double pairs_done_clock_ = 0;  // thread 0's clock when the pair loop's barrier released
+  PrefetchTuner prefetch_tuner_;  // with prefetch_from = -1; fed the pair loop's times by advance()
   RotZ rot_plus_, rot_minus_;
   PairKernel kernel_ = PairKernel::Scalar;
   PairKernelFn pair_fn_ = nullptr;

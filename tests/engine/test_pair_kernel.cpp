@@ -16,7 +16,7 @@
 namespace shz {
 namespace {
 
-Engine dense_wedge(PairKernel kernel) {
+Engine dense_wedge(PairKernel kernel, long prefetch_from = -1) {
   PairTable t(2);
   const Material soft = test::soft_material(0.3), hard{5e6, 0.45, 0.2};
   t.pair(0, 0) = make_pair_params(soft, soft, 4.1e-6);
@@ -34,6 +34,7 @@ Engine dense_wedge(PairKernel kernel) {
   cfg.skin = 2e-4;
   cfg.gravity = {0, 0, -200};
   cfg.kernel = kernel;
+  cfg.prefetch_from = prefetch_from;
   Wedge wd;
   wd.angle = kPi / 3;
   WallSet walls = test::cylinder_walls(0.03);
@@ -114,6 +115,31 @@ TEST(PairKernel, RunOfStepsGivesTheBitsOfSingleSteps) {
     EXPECT_TRUE(same_bits(lazy.pairs().force, stored.pairs().force)) << threads << " threads";
     EXPECT_TRUE(same_bits(lazy.pairs().nxf, stored.pairs().nxf)) << threads << " threads";
     EXPECT_TRUE(same_bits(lazy.pairs().history, stored.pairs().history)) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
+// The pair loop's prefetch (EngineConfig::prefetch_from) changes no bit:
+// never, always, and tuned by timing (whose trial turns it on and off every
+// PrefetchTuner::kBlock steps) give the same state, on 1 and on 3 threads.
+TEST(PairKernel, PrefetchChangesNoBit) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    Engine never = dense_wedge(PairKernel::Auto, 1L << 40), always = dense_wedge(PairKernel::Auto, 0),
+           tuned = dense_wedge(PairKernel::Auto, -1);
+    EXPECT_FALSE(never.prefetching());
+    EXPECT_TRUE(always.prefetching());
+    never.run(3000);
+    always.run(3000);
+    tuned.run(3000);
+    // The trial ran both ways (a re-sort restarts it, so it may be under way).
+    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(true) + tuned.prefetch_tuner().mean_seconds(false), 0.0);
+    for (const Engine* e : {&always, &tuned}) {
+      EXPECT_EQ(e->digest(), never.digest()) << threads << " threads";
+      EXPECT_TRUE(same_bits(e->particles().f, never.particles().f)) << threads << " threads";
+      EXPECT_TRUE(same_bits(e->pairs().history, never.pairs().history)) << threads << " threads";
+    }
   }
   omp_set_num_threads(saved);
 }

@@ -1,0 +1,70 @@
+#pragma once
+// Whether the pair loop prefetches the particles' data ahead of itself
+// (PairKernelArgs::prefetch), decided by timing the pair loop both ways on
+// the bed at hand. The prefetch changes no bit, only the speed, and whether
+// it pays depends on the bed and the CPU more than on the particle count:
+// measured in-process (docs/performance.md) it made the pair loop 1.19x
+// faster on a 22 000-particle wedge but 1-4 % slower on the 27 000-particle
+// soft anchor on one CPU (AMD Zen 5), and 1.16x faster on that same anchor
+// on another (AMD Zen 3): no particle-count threshold is right for both
+// beds on the first, and the one that is on the second would be wrong
+// there.
+//
+// A trial first lets kBlock pair loops pass untimed (the first ones after a
+// restore or a re-sort run on cold caches and fresh pages), then times
+// kBlocks blocks of kBlock pair loops, with and without the prefetch in the
+// order on, off, off, on, on, off, ... (so that a steady drift of the
+// machine's speed weighs on both alike), and keeps the faster by their
+// summed times (alternating blocks share the machine's slow and fast
+// phases, which on a VM last seconds to minutes). The engine restarts a
+// trial whenever the particles are re-sorted or restored, as their memory
+// order is what the prefetch works on.
+namespace shz {
+
+class PrefetchTuner {
+ public:
+  static constexpr int kBlock = 8;
+  static constexpr int kBlocks = 8;  // a multiple of 4: as many blocks each way, in pairs
+  static constexpr int kTrialCalls = kBlock * (kBlocks + 1);  // the untimed block first
+
+  // Begins a new trial (the last decision is forgotten).
+  void restart() {
+    calls_ = 0;
+    seconds_[0] = seconds_[1] = 0.0;
+    timed_[0] = timed_[1] = 0;
+  }
+  bool tuned() const { return calls_ >= kTrialCalls; }
+  // What the next pair loop uses: during a trial, off in the untimed block,
+  // then on, off, off, on, on, off, ... block by block; after it, the
+  // faster.
+  bool current() const {
+    if (tuned()) return decided_;
+    const int block = calls_ / kBlock;
+    return block > 0 && ((block - 1) % 4 == 0 || (block - 1) % 4 == 3);
+  }
+  // The pair loop just run with current() took this long.
+  void record(double seconds) {
+    if (tuned()) return;
+    if (calls_ >= kBlock) {
+      const int k = current() ? 1 : 0;
+      seconds_[k] += seconds;
+      ++timed_[k];
+    }
+    ++calls_;
+    if (tuned()) decided_ = seconds_[1] < seconds_[0];
+  }
+  // Mean seconds per timed pair loop of the last (or current) trial, with
+  // and without the prefetch (0 before any).
+  double mean_seconds(bool prefetch) const {
+    const int k = prefetch ? 1 : 0;
+    return timed_[k] > 0 ? seconds_[k] / timed_[k] : 0.0;
+  }
+
+ private:
+  int calls_ = 0;
+  double seconds_[2] = {0.0, 0.0};  // [0] without, [1] with
+  int timed_[2] = {0, 0};
+  bool decided_ = false;
+};
+
+}  // namespace shz
