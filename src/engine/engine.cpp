@@ -292,7 +292,6 @@ void Engine::rebuild() {
   s.img_x.clear();
   const bool resorted = rebuilds_ % std::max(1, cfg_.sort_every) == 0;
   if (resorted) {
-    prefetch_tuner_.restart();  // a new memory order: time the prefetch on it again
     locality_order(p_.x, CellGrid::around(p_.x, cut_cell), s.order);
     p_.permute(s.order);
     // The kept histories follow their particles to the new indices.

@@ -32,7 +32,8 @@ struct EngineConfig {
   // Whether the pair loop prefetches the particles' data ahead of itself
   // (PairKernelArgs::prefetch): speed only, no bit changes. -1 (the
   // default): decided by timing the pair loop both ways on the bed at hand,
-  // again after every re-sort (engine/prefetch_tuner.hpp, which says why);
+  // again every 20 000 steps and after a restore (engine/prefetch_tuner.hpp,
+  // which says why);
   // n >= 0: always from n particles on (0: always), never below.
   long prefetch_from = -1;
 };

@@ -16,9 +16,13 @@
 // order on, off, off, on, on, off, ... (so that a steady drift of the
 // machine's speed weighs on both alike), and keeps the faster by their
 // summed times (alternating blocks share the machine's slow and fast
-// phases, which on a VM last seconds to minutes). The engine restarts a
-// trial whenever the particles are re-sorted or restored, as their memory
-// order is what the prefetch works on.
+// phases, which on a VM last seconds to minutes). A new trial follows
+// every kRetuneAfter pair loops (the bed's packing and memory order drift),
+// and the engine starts one whenever it restores a state. Not after every
+// re-sort: a large bed re-sorts every ~200 steps, and a trial there costs
+// half its timed loops at the slower setting (on 200 000 particles ~30 %
+// slower without the prefetch: ~5 % of the pair loop's time if repeated
+// that often, against ~0.1 % every kRetuneAfter loops).
 namespace shz {
 
 class PrefetchTuner {
@@ -26,12 +30,14 @@ class PrefetchTuner {
   static constexpr int kBlock = 8;
   static constexpr int kBlocks = 8;  // a multiple of 4: as many blocks each way, in pairs
   static constexpr int kTrialCalls = kBlock * (kBlocks + 1);  // the untimed block first
+  static constexpr long kRetuneAfter = 20000;  // pair loops after a trial, until the next
 
   // Begins a new trial (the last decision is forgotten).
   void restart() {
     calls_ = 0;
     seconds_[0] = seconds_[1] = 0.0;
     timed_[0] = timed_[1] = 0;
+    since_ = 0;
   }
   bool tuned() const { return calls_ >= kTrialCalls; }
   // What the next pair loop uses: during a trial, off in the untimed block,
@@ -44,7 +50,10 @@ class PrefetchTuner {
   }
   // The pair loop just run with current() took this long.
   void record(double seconds) {
-    if (tuned()) return;
+    if (tuned()) {
+      if (++since_ >= kRetuneAfter) restart();
+      return;
+    }
     if (calls_ >= kBlock) {
       const int k = current() ? 1 : 0;
       seconds_[k] += seconds;
@@ -64,6 +73,7 @@ class PrefetchTuner {
   int calls_ = 0;
   double seconds_[2] = {0.0, 0.0};  // [0] without, [1] with
   int timed_[2] = {0, 0};
+  long since_ = 0;  // pair loops since the trial ended
   bool decided_ = false;
 };
 

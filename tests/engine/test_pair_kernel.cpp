@@ -133,8 +133,10 @@ TEST(PairKernel, PrefetchChangesNoBit) {
     never.run(3000);
     always.run(3000);
     tuned.run(3000);
-    // The trial ran both ways (a re-sort restarts it, so it may be under way).
-    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(true) + tuned.prefetch_tuner().mean_seconds(false), 0.0);
+    // The trial ran both ways.
+    EXPECT_TRUE(tuned.prefetch_tuner().tuned());
+    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(true), 0.0);
+    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(false), 0.0);
     for (const Engine* e : {&always, &tuned}) {
       EXPECT_EQ(e->digest(), never.digest()) << threads << " threads";
       EXPECT_TRUE(same_bits(e->particles().f, never.particles().f)) << threads << " threads";

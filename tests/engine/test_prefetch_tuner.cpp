@@ -1,8 +1,8 @@
 // The prefetch's timing trial (engine/prefetch_tuner.hpp) on made-up times:
 // after an untimed block it alternates blocks with and without the
 // prefetch (on, off, off, on, ...), keeps the faster way by the summed
-// times, reports the means it measured, and a restart times both ways
-// again. (That the prefetch changes no bit is
+// times, reports the means it measured, and times both ways again after
+// kRetuneAfter loops or a restart. (That the prefetch changes no bit is
 // PairKernel.PrefetchChangesNoBit.)
 #include <gtest/gtest.h>
 
@@ -55,10 +55,15 @@ TEST(PrefetchTuner, KeepsTheFasterWay) {
   // The means of the trial, each over its half of the calls.
   EXPECT_NEAR(t.mean_seconds(true), 0.8e-3, 1e-15);  // a sum of equal times over their count, to rounding
   EXPECT_NEAR(t.mean_seconds(false), 1.0e-3, 1e-15);  // a sum of equal times over their count, to rounding
-  // Later times change nothing until a restart.
-  for (int c = 0; c < 100; ++c) t.record(5.0);
+  // Later times change nothing until the next trial, kRetuneAfter loops on.
+  for (long c = 0; c + 1 < PrefetchTuner::kRetuneAfter; ++c) t.record(5.0);
+  EXPECT_TRUE(t.tuned());
   EXPECT_TRUE(t.current());
-  EXPECT_NEAR(t.mean_seconds(true), 0.8e-3, 1e-15);  // a sum of equal times over their count, to rounding
+  EXPECT_NEAR(t.mean_seconds(true), 0.8e-3, 1e-15);
+  t.record(5.0);
+  EXPECT_FALSE(t.tuned());  // a new trial
+  feed_trial(t, 1.2e-3, 1.0e-3);
+  EXPECT_FALSE(t.current());
 
   t.restart();
   EXPECT_FALSE(t.tuned());
