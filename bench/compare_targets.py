@@ -131,8 +131,12 @@ def check(doc):
             worst <= BYTES_LIMIT, "the engine's arrays per particle in the largest of %d runs" % len(all_jsons))
         digests = sorted({j.get("digest", "?") for j in all_jsons})
         threads = sorted({int(j.get("threads", 0)) for j in all_jsons})
-        row("digest", "same digest on every thread count", "%d runs on %s thread(s): %s" % (
-            len(all_jsons), "/".join(str(t) for t in threads), ", ".join(digests)), "one digest",
+        # The bed's own digest (bench's bed.digest, before the timed steps):
+        # runs that end apart on two machines or commits may have timed
+        # different beds (a cached --state is reused whatever code made it).
+        beds = sorted({(j.get("bed") or {}).get("digest", "?") for j in all_jsons})
+        row("digest", "same digest on every thread count", "%d runs on %s thread(s): %s (bed %s)" % (
+            len(all_jsons), "/".join(str(t) for t in threads), ", ".join(digests), ", ".join(beds)), "one digest",
             len(digests) == 1 and "?" not in digests, "the runs ended on different states: a determinism bug")
     out.append("")
     if limits:

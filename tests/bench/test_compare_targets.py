@@ -23,7 +23,8 @@ def bench_out(d, name, threads, rate, phases_ms, digest="00f01a6e5dcbbcb4", byte
     sps = {k: v * 1e-3 for k, v in phases_ms.items()}
     sps["total"] = sum(sps.values())
     write_json(path, {"particles": 1000, "dt": 1e-5, "steps": 100, "threads": threads, "particle_steps_per_second": rate,
-                      "seconds_per_step": sps, "digest": digest, "engine_bytes_per_particle": bytes_pp})
+                      "seconds_per_step": sps, "digest": digest, "engine_bytes_per_particle": bytes_pp,
+                      "bed": {"digest": "45654de65aef2e05"}})
     return path
 
 
@@ -87,9 +88,11 @@ class CompareTargets(unittest.TestCase):
         self.assertIn("contacts 70 %", text)
 
     def test_memory_and_digest(self):
-        _, v = self.check(12e6, 21.6e6, 23e6, 3e6, 5.4e6, 12e6, 11e6, digests=("a", "b", "a", "a"), bytes_pp=1100)
+        text, v = self.check(12e6, 21.6e6, 23e6, 3e6, 5.4e6, 12e6, 11e6, digests=("a", "b", "a", "a"), bytes_pp=1100)
         self.assertFalse(v["memory"])
         self.assertFalse(v["digest"])
+        # The digests found, and the beds' (one bed: the same in every run's JSON).
+        self.assertIn("4 runs on 1/2 thread(s): a, b (bed 45654de65aef2e05)", text)
 
     def test_unreadable_input_fails(self):
         with tempfile.TemporaryDirectory() as d:
