@@ -132,6 +132,17 @@ int run_bench(const BenchOptions& o) {
 
   Engine e = make_engine(m);
   e.restore(bed.state);
+  if (o.steps > 0 && e.config().prefetch_from < 0) {
+    // The prefetch's timing trial (engine/prefetch_tuner.hpp) runs here,
+    // untimed, on the bed itself, which is then restored with the trial's
+    // decision: the timed steps are the bed's as without it, and as in a
+    // long run, where a trial every 20 000 steps costs ~0.1 %, rather than
+    // a short timing of which the trial would be half.
+    for (int k = 0; k < 40 && !e.prefetch_tuner().tuned(); ++k) e.run(50);
+    const PrefetchTuner trial = e.prefetch_tuner();
+    e.restore(bed.state);
+    e.adopt_prefetch_trial(trial);
+  }
   // The bed's own digest, before the timed steps: tells apart, between two
   // machines whose runs end on different digests, whether the beds differ.
   const std::string bed_digest = e.digest();

@@ -107,6 +107,9 @@ class Engine {
     return prefetch_tuner_.current();
   }
   const PrefetchTuner& prefetch_tuner() const { return prefetch_tuner_; }
+  // Takes over a trial run elsewhere on the same bed (shearzone bench runs
+  // it before the timed steps, then restores the bed: restore() forgets it).
+  void adopt_prefetch_trial(const PrefetchTuner& t) { prefetch_tuner_ = t; }
 
   EngineStats stats() const;
   const PhaseTimes& phase_times() const { return phase_; }

@@ -51,6 +51,11 @@ TEST(BenchCommand, ReportsPhasesAndReusesTheBedAcrossThreadCounts) {
   EXPECT_GT(a["neighbours_per_particle"].get<double>(), a["contacts_per_particle"].get<double>());
   EXPECT_GT(a["contacts_per_particle"].get<double>(), 2.0);
   EXPECT_LT(a["engine_bytes_per_particle"].get<double>(), 1024.0);  // issue #6's memory target
+  // The prefetch was timed both ways before the timed steps (untimed, on
+  // the bed, which was then restored), so its decision holds for all of them.
+  EXPECT_TRUE(a["prefetch"]["tuned"].get<bool>());
+  EXPECT_GT(a["prefetch"]["trial_seconds_on"].get<double>(), 0.0);
+  EXPECT_GT(a["prefetch"]["trial_seconds_off"].get<double>(), 0.0);
 
   // Same bed from the file on 2 threads: identical trajectory (determinism
   // across thread counts, SPEC/DEVELOPERS).
