@@ -33,8 +33,8 @@ struct EngineConfig {
   // (PairKernelArgs::prefetch): speed only, no bit changes. -1 (the
   // default): decided by timing the pair loop both ways on the bed at hand,
   // again every 20 000 steps and after a restore (engine/prefetch_tuner.hpp,
-  // which says why);
-  // n >= 0: always from n particles on (0: always), never below.
+  // which says why); n >= 0: always from n particles on (0: always), never
+  // below.
   long prefetch_from = -1;
 };
 
