@@ -69,6 +69,15 @@ shz_layer(setup DEPS shz_engine)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
 shz_layer(cli DEPS shz_io CLI11::CLI11)
+# The source's commit, for --version, bench beds and run results
+# (src/io/source_version.hpp); refreshed at every build.
+add_custom_target(shz_source_version
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+                          -DOUT=${CMAKE_BINARY_DIR}/generated/source_version_generated.hpp
+                          -P ${CMAKE_SOURCE_DIR}/cmake/source_version.cmake
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/source_version_generated.hpp
+                  COMMENT "source version")
+add_dependencies(shz_io shz_source_version)
 target_compile_definitions(shz_cli PRIVATE SHZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The quick preset is embedded so `shearzone run` works from any directory.

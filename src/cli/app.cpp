@@ -6,13 +6,14 @@
 #include "cli/commands.hpp"
 #include "cli/simulation.hpp"
 #include "io/config_loader.hpp"
+#include "io/source_version.hpp"
 
 namespace shz::cli {
 
 int main(int argc, char** argv) {
   CLI::App app{"shearzone: DEM of sheared granular mixtures in a split-bottom shear cell"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "shearzone 0.1.0");
+  app.set_version_flag("--version", std::string("shearzone 0.1.0 (source ") + io::source_version() + ")");
   CommandRegistry reg;
   add_run_commands(app, reg);
   add_info_command(app, reg);

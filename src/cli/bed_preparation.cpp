@@ -7,6 +7,7 @@
 #include "core/rng.hpp"
 #include "engine/engine.hpp"
 #include "io/process_clock.hpp"
+#include "io/source_version.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
@@ -49,12 +50,14 @@ PreparedBed prepare_bed(const Model& m, double settle_energy,
   e.invalidate();
   p.particles = static_cast<long>(e.particles().size());
   p.state = e.save();
+  p.prepared_by = io::source_version();
   return p;
 }
 
 void store_bed_info(DataBundle& b, const PreparedBed& p) {
   b.i64["bed/counts"] = {p.particles, p.glued_rotating, p.glued_still, p.settle_steps};
   b.f64["bed/values"] = {p.settle_time, p.settle_measure, p.settle_seconds, p.filling_height};
+  b.attrs["bed/source_version"] = p.prepared_by;
 }
 
 PreparedBed load_bed_info(const DataBundle& b) {
@@ -70,6 +73,8 @@ PreparedBed load_bed_info(const DataBundle& b) {
   p.settle_measure = v[1];
   p.settle_seconds = v[2];
   p.filling_height = v[3];
+  const auto src = b.attrs.find("bed/source_version");
+  p.prepared_by = src == b.attrs.end() ? "unrecorded" : src->second;
   return p;
 }
 

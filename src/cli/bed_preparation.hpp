@@ -20,6 +20,9 @@ struct PreparedBed {
   double settle_measure = 0;   // KE/(m g d) when settling stopped
   double settle_seconds = 0;   // wall clock [s]
   double filling_height = 0;   // [m]
+  // io::source_version() of the build that prepared it ("unrecorded" for a
+  // bed file written before this was recorded)
+  std::string prepared_by;
 };
 
 // `settle_energy` <= 0 uses the config's prepare.settle_energy. `progress`

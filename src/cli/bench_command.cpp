@@ -25,6 +25,7 @@
 #include "io/process_clock.hpp"
 #include "io/progress.hpp"
 #include "io/runtime_env.hpp"
+#include "io/source_version.hpp"
 
 namespace shz::cli {
 
@@ -121,6 +122,13 @@ int run_bench(const BenchOptions& o) {
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
   bool loaded = false;
   const PreparedBed bed = obtain_bed(m, o, loaded);
+  // A cached bed is reused whatever code prepared it (it is what makes
+  // timings of two commits comparable); but its settling, and so the digests
+  // after shearing, are that code's. (--json: bed.prepared_by.)
+  if (loaded && !o.json && bed.prepared_by != io::source_version())
+    std::cerr << "shearzone bench: note: " << o.state << " was prepared by source " << bed.prepared_by
+              << ", this build is " << io::source_version()
+              << "; digests can differ from those of a bed prepared now (delete the file to prepare it again)\n";
   if (!o.lammps.empty()) {
     int copies = 1;
     const DataBundle full = replicate_to_full_cell(m, bed.state, copies);
@@ -223,7 +231,8 @@ int run_bench(const BenchOptions& o) {
       {"engine_bytes_per_particle", n > 0 ? engine_bytes / n : 0.0},
       {"peak_rss_bytes_per_particle", n > 0 ? rss / n : 0.0},
       {"digest", e.digest()},
-      {"bed", {{"loaded_from_state", loaded}, {"digest", bed_digest}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
+      {"source_version", io::source_version()},
+      {"bed", {{"loaded_from_state", loaded}, {"digest", bed_digest}, {"prepared_by", bed.prepared_by}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
                {"settle_wall_seconds", bed.settle_seconds}, {"filling_height", bed.filling_height}}},
       {"omp_wait_policy", wp ? wp : "default"},
       {"gomp_spincount", spin ? spin : "default"},

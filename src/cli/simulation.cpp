@@ -22,6 +22,7 @@
 #include "io/config_loader.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
+#include "io/source_version.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
@@ -79,6 +80,7 @@ struct DriverState {
     b.i64["driver/ints"] = {phase, shear_start_step, glued_rotating, glued_still, checkpoint_seq};
     b.f64["driver/doubles"] = {filling_height, settle_time, wall_seconds, shear_wall_seconds};
     b.attrs["config_hash"] = config_hash;
+    b.attrs["source_version"] = io::source_version();  // the build that wrote it
   }
   void load(const DataBundle& b) {
     const auto& i = b.ints("driver/ints");
@@ -143,6 +145,11 @@ class Driver {
         if (st_.phase == kDone && engine_->steps() - st_.shear_start_step < m_.shear_steps()) st_.phase = kShear;
         out_.restore(b);
         log("resuming from " + it->string() + " at step " + std::to_string(engine_->steps()));
+        const auto src = b.attrs.find("source_version");
+        const std::string by = src == b.attrs.end() ? "a build that recorded no source version" : "source " + src->second;
+        if (src == b.attrs.end() || src->second != io::source_version())
+          warn("checkpoint " + it->string() + " was written by " + by + "; this build is source " +
+               io::source_version() + ": the resumed run is bit-identical to an uninterrupted one only under the same code");
         out_.start(true, engine_->time());
         return true;
       } catch (const std::exception& ex) {
@@ -368,6 +375,7 @@ class Driver {
         st_.shear_wall_seconds > 0 ? static_cast<double>(m_.counts.total()) * shear_steps / st_.shear_wall_seconds : 0.0;
     j["threads"] = threads_;
     j["final_state_digest"] = engine_->digest();
+    j["source_version"] = io::source_version();  // of the build that finished the run (log.txt: every session's)
     out_.finish(*engine_, lambda_at(shear_steps), j);
     std::ostringstream os;
     os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "
@@ -395,7 +403,7 @@ class Driver {
 int run_simulation(const SimConfig& config, const RunRequest& req) {
   Model m = build_model(config);  // throws before anything is written
   io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
-  dir.log("shearzone run; config from " + config.source);
+  dir.log(std::string("shearzone run (source ") + io::source_version() + "); config from " + config.source);
   {
     // The cost up front, from a short timing run on this machine (shearzone info has the details).
     if (req.threads > 0) omp_set_num_threads(req.threads);
@@ -432,7 +440,7 @@ int resume_simulation(const std::string& path, const std::vector<std::string>& o
   if (!d.start_from_checkpoint()) throw std::runtime_error("no usable checkpoint in '" + path + "/checkpoints'");
   d.set_wall_before();
   if (!overrides.empty()) write_resolved_config(dir, wanted);
-  dir.log("shearzone resume");
+  dir.log(std::string("shearzone resume (source ") + io::source_version() + ")");
   return d.loop();
 }
 

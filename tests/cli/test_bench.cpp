@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "io/bundle_h5.hpp"
+#include "io/source_version.hpp"
 
 namespace fs = std::filesystem;
 using namespace shz::test;
@@ -67,7 +69,45 @@ TEST(BenchCommand, ReportsPhasesAndReusesTheBedAcrossThreadCounts) {
   // The bed's digest: the same bed both times, and not the state 200 steps on.
   EXPECT_EQ(b["bed"]["digest"].get<std::string>(), a["bed"]["digest"].get<std::string>());
   EXPECT_NE(a["bed"]["digest"].get<std::string>(), a["digest"].get<std::string>());
+  // Which build timed it and which prepared the bed (this one, both times).
+  EXPECT_EQ(a["source_version"].get<std::string>(), shz::io::source_version());
+  EXPECT_EQ(b["bed"]["prepared_by"].get<std::string>(), shz::io::source_version());
   fs::remove_all(dir);
+}
+
+TEST(BenchCommand, ABedOfOtherCodeIsUsedWithANote) {
+  const std::string dir = fresh_dir("bench_source");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  bench_json("--steps 0 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  const CmdResult same = run_cli("bench " + tiny_config() + " --steps 10 --state " + state);
+  ASSERT_EQ(same.code, 0) << same.out;
+  EXPECT_EQ(same.out.find("prepared by source"), std::string::npos) << same.out;
+  // The same bed as if another build had prepared it: still used, with a
+  // note naming both builds, and named in the JSON.
+  shz::DataBundle bed = shz::io::read_bundle_h5(state);
+  bed.attrs["bed/source_version"] = "0123456789ab-other";
+  shz::io::write_bundle_h5(state, bed);
+  const CmdResult other = run_cli("bench " + tiny_config() + " --steps 10 --state " + state);
+  ASSERT_EQ(other.code, 0) << other.out;
+  EXPECT_NE(other.out.find("prepared by source 0123456789ab-other, this build is " +
+                           std::string(shz::io::source_version())),
+            std::string::npos)
+      << other.out;
+  const nlohmann::json j = bench_json("--steps 10 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_TRUE(j["bed"]["loaded_from_state"].get<bool>());
+  EXPECT_EQ(j["bed"]["prepared_by"].get<std::string>(), "0123456789ab-other");
+  fs::remove_all(dir);
+}
+
+TEST(VersionFlag, NamesTheSource) {
+  const CmdResult r = run_cli("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find(std::string("shearzone 0.1.0 (source ") + shz::io::source_version() + ")"), std::string::npos)
+      << r.out;
 }
 
 TEST(BenchCommand, RefusesAStateOfAnotherConfigAndKeepsIt) {

@@ -5,6 +5,8 @@
 #include <random>
 
 #include "cli_harness.hpp"
+#include "io/bundle_h5.hpp"
+#include "io/source_version.hpp"
 
 namespace shz::test {
 namespace {
@@ -96,9 +98,29 @@ TEST(ResumeSlow, ResumeRefusesPhysicsChangeButExtendsLambda) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("species.A.friction"), std::string::npos) << bad.out;
   EXPECT_EQ(read_file(dir + "/results.json"), before);  // nothing touched
+  // The build that ran it is recorded, in the results and the log.
+  const std::string own = std::string("\"source_version\": \"") + io::source_version() + "\"";
+  EXPECT_NE(before.find(own), std::string::npos) << before;
+  EXPECT_NE(read_file(dir + "/log.txt").find(std::string("shearzone run (source ") + io::source_version() + ")"),
+            std::string::npos);
+  // A checkpoint that another build wrote still resumes, with a warning
+  // naming both builds (bit-identity holds only under the same code).
+  std::vector<fs::path> ck;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+    if (e.path().filename().string().rfind("ckpt_", 0) == 0) ck.push_back(e.path());
+  ASSERT_FALSE(ck.empty());
+  std::sort(ck.begin(), ck.end());
+  DataBundle b = io::read_bundle_h5(ck.back().string());
+  EXPECT_EQ(b.attrs.at("source_version"), io::source_version());
+  b.attrs["source_version"] = "0123456789ab-other";
+  io::write_bundle_h5(ck.back().string(), b);
   // Extending lambda_end continues the same trajectory: equal to a run to 0.4.
   const CmdResult ext = run_cli("resume " + dir + " --quiet --threads 1 --set run.lambda_end=0.4");
   ASSERT_EQ(ext.code, 0) << ext.out;
+  EXPECT_NE(ext.out.find("written by source 0123456789ab-other; this build is source " +
+                         std::string(io::source_version())),
+            std::string::npos)
+      << ext.out;
   EXPECT_EQ(digest_of(dir), reference_digest());
 }
 
