@@ -2,6 +2,7 @@
 // newest checkpoint all resume to the bit-identical final state.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "cli_harness.hpp"
@@ -13,24 +14,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The uninterrupted reference run, computed once per test process. Runs use
-// one thread: ctest runs tests in parallel, and oversubscribed OpenMP
-// threads spin; the digest is thread-count independent anyway.
-const std::string& reference_digest() {
-  static const std::string d = [] {
-    const std::string dir = fresh_dir("ref");
-    const CmdResult r = run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1");
+// The interrupted runs shear to lambda = 2 rather than the tiny cell's 0.4:
+// that shear phase takes ~2.3 s on the machines of this work, where 0.4 took
+// ~0.5 s and a signal 200-1 400 ms into it mostly came after the run had
+// finished (the tests then skipped instead of testing the resume).
+const char* const kInterruptedLambda = "2";
+
+// The uninterrupted reference run to run.lambda_end = `lambda_end`, computed
+// once per value and test process. Runs use one thread: ctest runs tests in
+// parallel, and oversubscribed OpenMP threads spin; the digest is
+// thread-count independent anyway.
+const std::string& reference_digest(const std::string& lambda_end = "0.4") {
+  static std::map<std::string, std::string> cache;
+  auto it = cache.find(lambda_end);
+  if (it == cache.end()) {
+    const std::string dir = fresh_dir("ref" + lambda_end);
+    const CmdResult r = run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1 --set run.lambda_end=" +
+                                lambda_end);
     EXPECT_EQ(r.code, 0) << r.out;
-    return digest_of(dir);
-  }();
-  return d;
+    it = cache.emplace(lambda_end, digest_of(dir)).first;
+  }
+  return it->second;
 }
 
-// Starts a run, waits until it is shearing (the preparation checkpoint exists)
-// plus `extra_ms`, then sends `sig`.
+// Starts a run to kInterruptedLambda, waits until it is shearing (the
+// preparation checkpoint exists) plus `extra_ms`, then sends `sig`.
 int interrupted_run(const std::string& dir, int sig, int extra_ms, std::string* out) {
   const std::string log = dir + ".log";
-  const pid_t pid = spawn_cli({"run", tiny_config(), "--out", dir, "--quiet", "--threads", "1"}, log);
+  const pid_t pid = spawn_cli({"run", tiny_config(), "--out", dir, "--quiet", "--threads", "1", "--set",
+                               std::string("run.lambda_end=") + kInterruptedLambda},
+                              log);
   const bool shearing = wait_for_file(dir + "/results.json", pid, 600);
   EXPECT_TRUE(shearing) << read_file(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
@@ -41,7 +54,7 @@ int interrupted_run(const std::string& dir, int sig, int extra_ms, std::string* 
 }
 
 TEST(ResumeSlow, SigkillDuringShearResumesBitIdentical) {
-  const std::string ref = reference_digest();
+  const std::string ref = reference_digest(kInterruptedLambda);
   ASSERT_FALSE(ref.empty());
   std::mt19937 rng(static_cast<unsigned>(getpid()));
   const int delay = 200 + static_cast<int>(rng() % 1200);  // a random moment of the shear phase
@@ -56,7 +69,7 @@ TEST(ResumeSlow, SigkillDuringShearResumesBitIdentical) {
 }
 
 TEST(ResumeSlow, SigtermWritesCheckpointAndResumesIdentically) {
-  const std::string ref = reference_digest();
+  const std::string ref = reference_digest(kInterruptedLambda);
   const std::string dir = fresh_dir("term");
   std::string out;
   const int code = interrupted_run(dir, SIGTERM, 300, &out);
@@ -69,7 +82,7 @@ TEST(ResumeSlow, SigtermWritesCheckpointAndResumesIdentically) {
 }
 
 TEST(ResumeSlow, DamagedNewestCheckpointFallsBackToPrevious) {
-  const std::string ref = reference_digest();
+  const std::string ref = reference_digest(kInterruptedLambda);
   const std::string dir = fresh_dir("corrupt");
   const int code = interrupted_run(dir, SIGTERM, 700, nullptr);
   if (code == 0) GTEST_SKIP() << "run finished before the signal";
