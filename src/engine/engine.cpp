@@ -377,8 +377,14 @@ void Engine::rebuild() {
     const long lo = ln * tid / tn, hi = ln * (tid + 1) / tn;
     // Filled here and moved to s.buf_* at the end: the threads' vector
     // headers share a cache line there, and every push_back writes its own.
-    std::vector<std::int32_t> ba, bb;
-    std::vector<std::int8_t> bk;
+    // Taken from there with the last rebuild's storage: new vectors of this
+    // size are fresh pages from the kernel, each faulted in and zeroed (2 %
+    // of a step at 200 000 particles, perf, 2026-12-20).
+    std::vector<std::int32_t> ba = std::move(s.buf_a[tid]), bb = std::move(s.buf_b[tid]);
+    std::vector<std::int8_t> bk = std::move(s.buf_k[tid]);
+    ba.clear();
+    bb.clear();
+    bk.clear();
     // The last list's size is a good guess: candidates change little per rebuild.
     const std::size_t guess = pairs_.size() * 11 / (10 * static_cast<std::size_t>(tn)) + 16;
     ba.reserve(guess);

@@ -36,9 +36,15 @@ struct PairList {
   std::int32_t generator(std::size_t q) const { return generator_of(a[q], b[q], image[q]); }
   // The same rule for the particles a, b (any indexing) and image k.
   static std::int32_t generator_of(std::int32_t a, std::int32_t b, std::int8_t k) { return k != 0 ? a : std::min(a, b); }
+  // For a new list: overlap 0 (unknown) for every pair. force and nxf are
+  // only resized, not cleared: the first evaluation writes them for every
+  // pair (apart ones are cleared, as overlap >= 0; touching ones stored
+  // whenever results are, which the last step of every run does), so no one
+  // reads the old list's values; clearing them cost a pass of 48 B per pair
+  // per rebuild.
   void resize_results() {
-    force.assign(a.size(), {});
-    nxf.assign(a.size(), {});
+    force.resize(a.size());
+    nxf.resize(a.size());
     overlap.assign(a.size(), 0.0);
   }
 };
