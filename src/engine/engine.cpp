@@ -521,6 +521,55 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
   own_.rebalance(pairs_, n);
 }
 
+// Why the foreign pairs read their particles from a view rather than from
+// the particle arrays: a thread's particles that other threads' foreign
+// pairs read lie near the cut in space but spread over thousands of indices
+// (1 363 of 26 975 on the soft anchor), and reading them across cores made
+// the owner's next writes to those cache lines (and to the other particles'
+// data sharing them) wait for the other core: on the soft anchor the
+// particle loop cost 10.5-11 ns per particle on 1 thread in every eighth of
+// the index range, and on 2 threads up to 34-40 ns in the eighths at the cut
+// (13-17 ns in the next ones; 2026-12-20). With the exports, the other
+// threads read only the compact export buffers.
+//
+// The particles of this thread that other threads' views hold: x, v and w
+// copied into its export buffer (its own cache lines).
+void Engine::export_particles(ThreadOwnership::Foreign& fp) const {
+  const Vec3* x = p_.x.data();
+  const Vec3* v = p_.v.data();
+  const Vec3* w = p_.w.data();
+  for (std::size_t k = 0; k < fp.exported.size(); ++k) {
+    const std::int32_t i = fp.exported[k];
+    fp.ex[k] = x[i];
+    fp.ev[k] = v[i];
+    fp.ew[k] = w[i];
+  }
+}
+
+// The view of thread tid's foreign pairs: its own particles from the arrays,
+// the other threads' from their export buffers (written before the barrier
+// that precedes this), radius and species (never written between re-sorts)
+// from the arrays. The same values as the arrays hold: the same bits.
+void Engine::fill_foreign_view(ThreadOwnership::Foreign& fp, int tid) const {
+  for (std::size_t e = 0; e < fp.particle.size(); ++e) {
+    const std::int32_t i = fp.particle[e];
+    const int o = fp.src_thread[e];
+    if (o == tid) {
+      fp.vx[e] = p_.x[i];
+      fp.vv[e] = p_.v[i];
+      fp.vw[e] = p_.w[i];
+    } else {
+      const ThreadOwnership::Foreign& src = own_.foreign[o];
+      const std::int32_t k = fp.src_slot[e];
+      fp.vx[e] = src.ex[k];
+      fp.vv[e] = src.ev[k];
+      fp.vw[e] = src.ew[k];
+    }
+    fp.vradius[e] = p_.radius[i];
+    fp.vspecies[e] = p_.species[i];
+  }
+}
+
 void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
   const long np = static_cast<long>(pairs_.size());
   const long n = static_cast<long>(p_.size());
@@ -577,11 +626,28 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   if (tn == 1) {
     pair_fn_(args, 0, np);
   } else if (owned) {
-    // Foreign pairs below this thread's own, its own, foreign pairs above.
+    // Foreign pairs below this thread's own, its own, foreign pairs above;
+    // the foreign ones on their compact view of particles (see
+    // fill_foreign_view), which a barrier separates from the exports.
     ThreadOwnership::Foreign& fp = own_.foreign[tid];
+    export_particles(fp);
+#pragma omp barrier
+    clock0 = omp_get_wtime();
+    fill_foreign_view(fp, tid);
     PairKernelArgs fa = args;
     point_at_list(fa, fp);
     fa.store_results = false;
+    fa.a = fp.va.data();
+    fa.b = fp.vb.data();
+    fa.scatter_a = fp.a.data();
+    fa.scatter_b = fp.b.data();
+    fa.x = fp.vx.data();
+    fa.v = fp.vv.data();
+    fa.w = fp.vw.data();
+    fa.radius = fp.vradius.data();
+    fa.species = fp.vspecies.data();
+    fa.n_particles = static_cast<long>(fp.particle.size());
+    fa.prefetch = false;  // the view is small and was just written
     if (fp.below > 0) pair_fn_(fa, 0, fp.below);
     pair_fn_(args, own_.pair_cut[tid], own_.pair_cut[tid + 1]);
     if (static_cast<long>(fp.size()) > fp.below) pair_fn_(fa, fp.below, static_cast<long>(fp.size()));

@@ -144,6 +144,9 @@ class Engine {
   // the particle loop with drift_next); returns its squared displacement
   // since the last rebuild.
   double kick_and_drift(long i, double dt, double h, const RotZ& spin);
+  // Thread-side halves of forces_body's foreign pairs (engine.cpp).
+  void export_particles(ThreadOwnership::Foreign& fp) const;
+  void fill_foreign_view(ThreadOwnership::Foreign& fp, int tid) const;
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
   void ensure_ownership();       // own_ for the next team (serial, before the parallel region)

@@ -84,7 +84,53 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     f.force.assign(m, Vec3{});
     f.nxf.assign(m, Vec3{});
     f.overlap.assign(m, -1.0);
+    f.particle.assign(f.a.begin(), f.a.end());
+    f.particle.insert(f.particle.end(), f.b.begin(), f.b.end());
+    std::sort(f.particle.begin(), f.particle.end());
+    f.particle.erase(std::unique(f.particle.begin(), f.particle.end()), f.particle.end());
+    auto entry = [&](std::int32_t i) {
+      return static_cast<std::int32_t>(std::lower_bound(f.particle.begin(), f.particle.end(), i) - f.particle.begin());
+    };
+    f.va.resize(m);
+    f.vb.resize(m);
+    for (std::size_t e = 0; e < m; ++e) {
+      f.va[e] = entry(f.a[e]);
+      f.vb[e] = entry(f.b[e]);
+    }
+    const std::size_t nv = f.particle.size();
+    f.vx.resize(nv);
+    f.vv.resize(nv);
+    f.vw.resize(nv);
+    f.vradius.resize(nv);
+    f.vspecies.resize(nv);
     snapshot(pl, k);
+  }
+  // Exports: each thread's particles in other threads' views.
+  for (int k = 0; k < tn; ++k) foreign[k].exported.clear();
+  for (int k = 0; k < tn; ++k)
+    for (std::int32_t i : foreign[k].particle) {
+      const int o = static_cast<int>(owner(i));
+      if (o != k) foreign[o].exported.push_back(i);
+    }
+  for (int k = 0; k < tn; ++k) {
+    Foreign& f = foreign[k];
+    std::sort(f.exported.begin(), f.exported.end());
+    f.exported.erase(std::unique(f.exported.begin(), f.exported.end()), f.exported.end());
+    f.ex.resize(f.exported.size());
+    f.ev.resize(f.exported.size());
+    f.ew.resize(f.exported.size());
+  }
+  for (int k = 0; k < tn; ++k) {
+    Foreign& f = foreign[k];
+    f.src_thread.resize(f.particle.size());
+    f.src_slot.resize(f.particle.size());
+    for (std::size_t e = 0; e < f.particle.size(); ++e) {
+      const std::int32_t i = f.particle[e];
+      const int o = static_cast<int>(owner(i));
+      f.src_thread[e] = o;
+      const auto& ex = foreign[o].exported;
+      f.src_slot[e] = o == k ? -1 : static_cast<std::int32_t>(std::lower_bound(ex.begin(), ex.end(), i) - ex.begin());
+    }
   }
 }
 
@@ -143,9 +189,11 @@ bool ThreadOwnership::rebalance(const PairList& pl, long n) {
 std::size_t ThreadOwnership::bytes() const {
   std::size_t b = 0;
   for (const auto& f : foreign)
-    b += (f.q.capacity() + f.a.capacity() + f.b.capacity()) * sizeof(std::int32_t) + f.image.capacity() +
-         (f.history.capacity() + f.force.capacity() + f.nxf.capacity()) * sizeof(Vec3) +
-         f.overlap.capacity() * sizeof(double);
+    b += (f.q.capacity() + f.a.capacity() + f.b.capacity() + f.particle.capacity() + f.va.capacity() +
+          f.vb.capacity() + f.vspecies.capacity()) * sizeof(std::int32_t) + f.image.capacity() +
+         (f.history.capacity() + f.force.capacity() + f.nxf.capacity() + f.vx.capacity() + f.vv.capacity() +
+          f.vw.capacity()) * sizeof(Vec3) +
+         (f.overlap.capacity() + f.vradius.capacity()) * sizeof(double);
   return b + samples_.capacity() * sizeof(double);
 }
 

@@ -50,6 +50,22 @@ struct ThreadOwnership {
     std::vector<Vec3> history, force, nxf;
     std::vector<double> overlap;
     long below = 0;  // how many of q are < pair_cut[t]
+    // The pairs' particles as a compact view, refilled before every pair
+    // loop (Engine::fill_foreign_view): particle[e] is view entry e's
+    // particle (ascending), va / vb the pairs' entries. The kernel reads the
+    // particles' data from the view and scatters by a and b, so that no
+    // thread reads another's particle arrays (see Engine::export_particles).
+    std::vector<std::int32_t> particle, va, vb;
+    std::vector<Vec3> vx, vv, vw;
+    std::vector<double> vradius;
+    std::vector<std::int32_t> vspecies;
+    // Per view entry: the thread that owns its particle, and (for another
+    // thread's) the slot of that thread's export buffer holding it.
+    std::vector<std::int32_t> src_thread, src_slot;
+    // This thread's particles that other threads' views hold, and the
+    // buffer it copies their x, v, w into before each pair loop.
+    std::vector<std::int32_t> exported;
+    std::vector<Vec3> ex, ev, ew;
     std::size_t size() const { return q.size(); }
   };
   std::vector<Foreign> foreign;

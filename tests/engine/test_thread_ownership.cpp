@@ -100,6 +100,54 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
   EXPECT_GT(crossing_images, 10);
 }
 
+// The foreign pairs' view (Engine::forces_body reads their particles from
+// it): va / vb name the pair's own particles, each view entry comes from its
+// owner (the thread itself, or the other thread's export buffer at
+// src_slot), and every thread exports exactly its particles that others'
+// views hold.
+TEST(ThreadOwnership, ForeignViewsAndExportsNameTheRightParticles) {
+  const long n = 3000;
+  const PairList pl = random_list(n, 11);
+  for (int tn : {2, 3, 5}) {
+    ThreadOwnership own;
+    own.build(pl, n, tn);
+    ASSERT_TRUE(own.ordered);
+    std::vector<std::vector<std::int32_t>> wanted(tn);  // per owner: what others' views hold
+    long imported = 0;
+    for (int t = 0; t < tn; ++t) {
+      const ThreadOwnership::Foreign& f = own.foreign[t];
+      ASSERT_EQ(f.va.size(), f.size());
+      ASSERT_EQ(f.vb.size(), f.size());
+      EXPECT_TRUE(std::is_sorted(f.particle.begin(), f.particle.end()));
+      EXPECT_EQ(std::adjacent_find(f.particle.begin(), f.particle.end()), f.particle.end());  // distinct
+      for (std::size_t e = 0; e < f.size(); ++e) {
+        EXPECT_EQ(f.particle[f.va[e]], f.a[e]);
+        EXPECT_EQ(f.particle[f.vb[e]], f.b[e]);
+      }
+      ASSERT_EQ(f.vx.size(), f.particle.size());
+      ASSERT_EQ(f.src_thread.size(), f.particle.size());
+      for (std::size_t e = 0; e < f.particle.size(); ++e) {
+        const std::int32_t i = f.particle[e];
+        ASSERT_EQ(f.src_thread[e], own.owner(i));
+        if (f.src_thread[e] == t) continue;
+        ++imported;
+        const ThreadOwnership::Foreign& src = own.foreign[f.src_thread[e]];
+        ASSERT_GE(f.src_slot[e], 0);
+        ASSERT_LT(f.src_slot[e], static_cast<std::int32_t>(src.exported.size()));
+        EXPECT_EQ(src.exported[f.src_slot[e]], i);
+        wanted[f.src_thread[e]].push_back(i);
+      }
+    }
+    EXPECT_GT(imported, 0) << tn;  // the random list crosses the cuts
+    for (int t = 0; t < tn; ++t) {
+      std::sort(wanted[t].begin(), wanted[t].end());
+      wanted[t].erase(std::unique(wanted[t].begin(), wanted[t].end()), wanted[t].end());
+      EXPECT_EQ(own.foreign[t].exported, wanted[t]) << tn << " threads, thread " << t;
+      EXPECT_EQ(own.foreign[t].ex.size(), wanted[t].size());
+    }
+  }
+}
+
 TEST(ThreadOwnership, ListOutOfGeneratorOrderHasNoForeignPairs) {
   const long n = 500;
   PairList pl = random_list(n, 9);
