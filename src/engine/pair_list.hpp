@@ -41,10 +41,14 @@ struct PairList {
   // pair (apart ones are cleared, as overlap >= 0; touching ones stored
   // whenever results are, which the last step of every run does), so no one
   // reads the old list's values; clearing them cost a pass of 48 B per pair
-  // per rebuild.
+  // per rebuild. Grown to exactly the list's size, as assign did: resize
+  // alone doubles the capacity whenever it grows, which took the soft
+  // anchor from 790 to 1 009 B per particle over 20 000 steps.
   void resize_results() {
-    force.resize(a.size());
-    nxf.resize(a.size());
+    for (std::vector<Vec3>* r : {&force, &nxf}) {
+      if (r->capacity() < a.size()) r->reserve(a.size());
+      r->resize(a.size());
+    }
     overlap.assign(a.size(), 0.0);
   }
 };
