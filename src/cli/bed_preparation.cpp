@@ -74,7 +74,7 @@ PreparedBed load_bed_info(const DataBundle& b) {
   p.settle_seconds = v[2];
   p.filling_height = v[3];
   const auto src = b.attrs.find("bed/source_version");
-  p.prepared_by = src == b.attrs.end() ? "unrecorded" : src->second;
+  p.prepared_by = src == b.attrs.end() ? io::kUnrecordedSource : src->second;
   return p;
 }
 

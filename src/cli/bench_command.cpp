@@ -126,9 +126,7 @@ int run_bench(const BenchOptions& o) {
   // timings of two commits comparable); but its settling, and so the digests
   // after shearing, are that code's. (--json: bed.prepared_by.)
   if (loaded && !o.json && bed.prepared_by != io::source_version())
-    std::cerr << "shearzone bench: note: " << o.state << " was prepared by "
-              << (bed.prepared_by == "unrecorded" ? "a build that recorded no source version"
-                                                  : "source " + bed.prepared_by)
+    std::cerr << "shearzone bench: note: " << o.state << " was prepared by " << io::source_phrase(bed.prepared_by)
               << ", this build is " << io::source_version()
               << "; digests can differ from those of a bed prepared now (delete the file to prepare it again)\n";
   if (!o.lammps.empty()) {

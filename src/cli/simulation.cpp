@@ -146,9 +146,9 @@ class Driver {
         out_.restore(b);
         log("resuming from " + it->string() + " at step " + std::to_string(engine_->steps()));
         const auto src = b.attrs.find("source_version");
-        const std::string by = src == b.attrs.end() ? "a build that recorded no source version" : "source " + src->second;
-        if (src == b.attrs.end() || src->second != io::source_version())
-          warn("checkpoint " + it->string() + " was written by " + by + "; this build is source " +
+        const std::string by = src == b.attrs.end() ? io::kUnrecordedSource : src->second;
+        if (by != io::source_version())
+          warn("checkpoint " + it->string() + " was written by " + io::source_phrase(by) + "; this build is source " +
                io::source_version() + ": the resumed run is bit-identical to an uninterrupted one only under the same code");
         out_.start(true, engine_->time());
         return true;
