@@ -62,7 +62,7 @@ inline bool wall_rotates(const WallSet& ws, int wi, const Vec3& point) {
 }
 
 // The pair kernel's list arrays pointed at `list`: the engine's PairList or a
-// thread's ThreadOwnership::Foreign (the same arrays).
+// thread's foreign pairs, ThreadOwnership::Work (the same arrays).
 template <class List>
 void point_at_list(PairKernelArgs& g, List& list) {
   g.a = list.a.data();
@@ -73,6 +73,47 @@ void point_at_list(PairKernelArgs& g, List& list) {
   g.history = list.history.data();
   g.overlap = list.overlap.data();
 }
+
+// The tail of the particle arrays that a force evaluation on several threads
+// reads the threads' imports from (engine/thread_ownership.hpp): x, v, w,
+// radius and species grow by `imports` entries for the guard's lifetime and
+// shrink back after, so that outside a force evaluation every array holds
+// exactly the n particles. Capacity is reserved once with some room (a
+// rebalance changes the imports by a few), so that the growth neither
+// reallocates nor (as a plain resize past the capacity would) doubles it.
+// The threads fill their own entries (Engine::forces_body); the zeros that
+// resize writes first are never read.
+class ImportTail {
+ public:
+  ImportTail(Particles& p, long imports) : p_(p), n_(p.size()) {
+    if (imports <= 0) return;
+    const std::size_t need = n_ + static_cast<std::size_t>(imports);
+    if (p_.x.capacity() < need) {
+      const std::size_t cap = need + need / 256 + 64;
+      p_.x.reserve(cap);
+      p_.v.reserve(cap);
+      p_.w.reserve(cap);
+      p_.radius.reserve(cap);
+      p_.species.reserve(cap);
+    }
+    resize(need);
+  }
+  ~ImportTail() { resize(n_); }
+  ImportTail(const ImportTail&) = delete;
+  ImportTail& operator=(const ImportTail&) = delete;
+
+ private:
+  void resize(std::size_t m) {
+    if (p_.x.size() == m) return;
+    p_.x.resize(m);
+    p_.v.resize(m);
+    p_.w.resize(m);
+    p_.radius.resize(m);
+    p_.species.resize(m);
+  }
+  Particles& p_;
+  std::size_t n_;
+};
 
 }  // namespace
 
@@ -168,26 +209,30 @@ void Engine::advance(bool store, bool drift_next) {
   }
   // Every thread of the team writes its own (forces_body).
   if (drift_next) std::fill(drift_max_d2_.begin(), drift_max_d2_.end(), 0.0);
-  if (drifted) {
-    if (!(max_d2 > half_skin2 || need_rebuild_)) {
+  {
+    // Trimmed again before a rebuild, which forces_and_kick follows with its own.
+    const ImportTail tail(p_, own_.imports);
+    if (drifted) {
+      if (!(max_d2 > half_skin2 || need_rebuild_)) {
 #pragma omp parallel
-      forces_body(dt, dt, h, store, drift_next);
-    }
-  } else {
-    // One parallel region per step unless the list must be rebuilt: drift,
-    // then (all threads see the reduced displacement after the loop's
-    // barrier) either the forces right away or, outside the region, rebuild
-    // + forces.
-#pragma omp parallel
-    {
-#pragma omp for schedule(static) reduction(max : max_d2)
-      for (long i = 0; i < n; ++i) {
-        const double d2 = kick_and_drift(i, dt, h, spin);
-        if (d2 > max_d2) max_d2 = d2;
+        forces_body(dt, dt, h, store, drift_next);
       }
+    } else {
+      // One parallel region per step unless the list must be rebuilt: drift,
+      // then (all threads see the reduced displacement after the loop's
+      // barrier) either the forces right away or, outside the region, rebuild
+      // + forces.
+#pragma omp parallel
+      {
+#pragma omp for schedule(static) reduction(max : max_d2)
+        for (long i = 0; i < n; ++i) {
+          const double d2 = kick_and_drift(i, dt, h, spin);
+          if (d2 > max_d2) max_d2 = d2;
+        }
 #pragma omp master
-      c1 = omp_get_wtime();
-      if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store, drift_next);
+        c1 = omp_get_wtime();
+        if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store, drift_next);
+      }
     }
   }
   phase_.drift += c1 - c0;
@@ -508,6 +553,7 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
   const long n = static_cast<long>(p_.size());
   ensure_thread_scratch();
   ensure_ownership();
+  const ImportTail tail(p_, own_.imports);
 #pragma omp parallel
   {
     // The scatter's accumulators start at +0 (the drift does this in step()).
@@ -521,52 +567,46 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
   own_.rebalance(pairs_, n);
 }
 
-// Why the foreign pairs read their particles from a view rather than from
-// the particle arrays: a thread's particles that other threads' foreign
-// pairs read lie near the cut in space but spread over thousands of indices
-// (1 363 of 26 975 on the soft anchor), and reading them across cores made
-// the owner's next writes to those cache lines (and to the other particles'
-// data sharing them) wait for the other core: on the soft anchor the
-// particle loop cost 10.5-11 ns per particle on 1 thread in every eighth of
-// the index range, and on 2 threads up to 34-40 ns in the eighths at the cut
-// (13-17 ns in the next ones; 2026-12-20). With the exports, the other
-// threads read only the compact export buffers.
-//
-// The particles of this thread that other threads' views hold: x, v and w
-// copied into its export buffer (its own cache lines).
-void Engine::export_particles(ThreadOwnership::Foreign& fp) const {
+// Thread tid's share of the copies across threads (engine/thread_ownership.hpp),
+// before the barrier at the start of the pair loop: its foreign pairs'
+// histories (their owners overwrite them after that barrier), and the x, v,
+// w of its particles that other threads import, into its export buffer (its
+// own cache lines, which the importers then read).
+void Engine::export_particles(int tid) {
+  own_.prepare(pairs_, tid);
+  ThreadOwnership::Work& f = own_.work[tid];
   const Vec3* x = p_.x.data();
   const Vec3* v = p_.v.data();
   const Vec3* w = p_.w.data();
-  for (std::size_t k = 0; k < fp.exported.size(); ++k) {
-    const std::int32_t i = fp.exported[k];
-    fp.ex[k] = x[i];
-    fp.ev[k] = v[i];
-    fp.ew[k] = w[i];
+  for (std::size_t k = 0; k < f.exported.size(); ++k) {
+    const std::int32_t i = f.exported[k];
+    f.ex[k] = x[i];
+    f.ev[k] = v[i];
+    f.ew[k] = w[i];
   }
 }
 
-// The view of thread tid's foreign pairs: its own particles from the arrays,
-// the other threads' from their export buffers (written before the barrier
-// that precedes this), radius and species (never written between re-sorts)
-// from the arrays. The same values as the arrays hold: the same bits.
-void Engine::fill_foreign_view(ThreadOwnership::Foreign& fp, int tid) const {
-  for (std::size_t e = 0; e < fp.particle.size(); ++e) {
-    const std::int32_t i = fp.particle[e];
-    const int o = fp.src_thread[e];
-    if (o == tid) {
-      fp.vx[e] = p_.x[i];
-      fp.vv[e] = p_.v[i];
-      fp.vw[e] = p_.w[i];
-    } else {
-      const ThreadOwnership::Foreign& src = own_.foreign[o];
-      const std::int32_t k = fp.src_slot[e];
-      fp.vx[e] = src.ex[k];
-      fp.vv[e] = src.ev[k];
-      fp.vw[e] = src.ew[k];
-    }
-    fp.vradius[e] = p_.radius[i];
-    fp.vspecies[e] = p_.species[i];
+// After that barrier: thread tid's imports, from their owners' export
+// buffers (x, v, w) and the arrays (radius and species, never written
+// between re-sorts), into its entries of the arrays' tail (ImportTail).
+// The same values as the owners' arrays hold: the same bits.
+void Engine::import_particles(int tid) {
+  const ThreadOwnership::Work& f = own_.work[tid];
+  const long n = static_cast<long>(p_.size());
+  Vec3* x = p_.x.data();
+  Vec3* v = p_.v.data();
+  Vec3* w = p_.w.data();
+  double* radius = p_.radius.data();
+  std::int32_t* species = p_.species.data();
+  for (std::size_t e = 0; e < f.imported.size(); ++e) {
+    const ThreadOwnership::Work& src = own_.work[f.import_thread[e]];
+    const std::int32_t k = f.import_slot[e], i = f.imported[e];
+    const long j = n + f.import_base + static_cast<long>(e);
+    x[j] = src.ex[k];
+    v[j] = src.ev[k];
+    w[j] = src.ew[k];
+    radius[j] = radius[i];
+    species[j] = species[i];
   }
 }
 
@@ -626,47 +666,43 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   if (tn == 1) {
     pair_fn_(args, 0, np);
   } else if (owned) {
-    // Foreign pairs below this thread's own, its own, foreign pairs above;
-    // the foreign ones on their compact view of particles (see
-    // fill_foreign_view), which a barrier separates from the exports.
-    ThreadOwnership::Foreign& fp = own_.foreign[tid];
-    export_particles(fp);
+    // Foreign pairs below this thread's own, its own, foreign pairs above,
+    // every particle read from this thread's own particles or its imports.
+    export_particles(tid);
 #pragma omp barrier
     clock0 = omp_get_wtime();
-    fill_foreign_view(fp, tid);
+    import_particles(tid);
+    ThreadOwnership::Work& f = own_.work[tid];
     PairKernelArgs fa = args;
-    point_at_list(fa, fp);
+    point_at_list(fa, f);
     fa.store_results = false;
-    fa.a = fp.va.data();
-    fa.b = fp.vb.data();
-    fa.scatter_a = fp.a.data();
-    fa.scatter_b = fp.b.data();
-    fa.x = fp.vx.data();
-    fa.v = fp.vv.data();
-    fa.w = fp.vw.data();
-    fa.radius = fp.vradius.data();
-    fa.species = fp.vspecies.data();
-    fa.n_particles = static_cast<long>(fp.particle.size());
-    fa.prefetch = false;  // the view is small and was just written
-    if (fp.below > 0) pair_fn_(fa, 0, fp.below);
-    pair_fn_(args, own_.pair_cut[tid], own_.pair_cut[tid + 1]);
-    if (static_cast<long>(fp.size()) > fp.below) pair_fn_(fa, fp.below, static_cast<long>(fp.size()));
+    fa.prefetch = false;  // a few pairs at the cut
+    if (f.below > 0) pair_fn_(fa, 0, f.below);
+    // The own pairs, on their renumbered a and b: the list's arrays from the
+    // range's first pair on, so that pair k of the call is list pair
+    // pair_cut[tid] + k.
+    const long q0 = own_.pair_cut[tid];
+    PairKernelArgs oa = args;
+    oa.a = f.own_a.data();
+    oa.b = f.own_b.data();
+    oa.image += q0;
+    oa.force += q0;
+    oa.nxf += q0;
+    oa.history += q0;
+    oa.overlap += q0;
+    pair_fn_(oa, 0, own_.pair_cut[tid + 1] - q0);
+    if (static_cast<long>(f.size()) > f.below) pair_fn_(fa, f.below, static_cast<long>(f.size()));
   } else if (tid == 0) {
     args.scatter_all = true;
     pair_fn_(args, 0, np);
   }
-  double busy = tn > 1 ? omp_get_wtime() - clock0 : 0.0;
-  // Every pair is done before the histories are copied and the particles
-  // move.
+  // No thread reads another's particles in its pairs, and each adds into its
+  // own particles only: it goes on to them right away. Only when thread 0
+  // evaluated every pair must the others wait for it.
+  if (tn > 1 && !owned) {
 #pragma omp barrier
-  if (tid == 0) pairs_done_clock_ = omp_get_wtime();
-  clock0 = tn > 1 ? omp_get_wtime() : 0.0;
-  // The next pair loop's old histories of this thread's foreign pairs.
-  if (owned) own_.snapshot(pairs_, tid);
-  if (own_.valid(tn)) {
-    p0 = own_.particle_cut[tid];
-    p1 = own_.particle_cut[tid + 1];
   }
+  if (tid == 0) pairs_done_clock_ = omp_get_wtime();
   // Wall contacts of this thread's particles, wall by wall, on packs
   // (engine/wall_kernel.hpp); each wall's list is in particle order.
   std::array<WallContacts, kMaxWalls>& wc = wall_contacts_[tid];
@@ -740,10 +776,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     if (drift_next && m != kFree) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
   }
   if (drift_next) drift_max_d2_[tid] = local_max_d2;
-  if (tn > 1 && own_.valid(tn)) {
-    own_.busy_pairs[tid] = busy;
-    own_.busy_particles[tid] = omp_get_wtime() - clock0;
-  }
+  if (tn > 1 && own_.valid(tn)) own_.busy[tid] = omp_get_wtime() - clock0;
 }
 
 

@@ -53,6 +53,9 @@ struct EngineStats {
 struct PhaseTimes {
   double drift = 0;       // half kick + drift + displacement check
   double neighbour = 0;   // pair-list rebuilds (wrap, sort, binning, list)
+  // On several threads the two loops overlap (no barrier between them):
+  // pairs ends when thread 0 ends its pair loop, particles when the last
+  // thread ends its particle loop.
   double pairs = 0;       // pair contact loop (contact law, new histories)
   double particles = 0;   // walls, gravity, second half kick
   long steps = 0;
@@ -144,9 +147,11 @@ class Engine {
   // the particle loop with drift_next); returns its squared displacement
   // since the last rebuild.
   double kick_and_drift(long i, double dt, double h, const RotZ& spin);
-  // Thread-side halves of forces_body's foreign pairs (engine.cpp).
-  void export_particles(ThreadOwnership::Foreign& fp) const;
-  void fill_foreign_view(ThreadOwnership::Foreign& fp, int tid) const;
+  // Thread tid's copies across threads in forces_body (engine.cpp): before
+  // the pair loop's barrier its exports (and its foreign pairs' histories),
+  // after it its imports.
+  void export_particles(int tid);
+  void import_particles(int tid);
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
   void ensure_ownership();       // own_ for the next team (serial, before the parallel region)
@@ -171,7 +176,7 @@ class Engine {
   // team when the list, the particles or the team changed.
   ThreadOwnership own_;
   PhaseTimes phase_;
-  double pairs_done_clock_ = 0;  // thread 0's clock when the pair loop's barrier released
+  double pairs_done_clock_ = 0;  // thread 0's clock when its pair loop ended
   PrefetchTuner prefetch_tuner_;  // with prefetch_from = -1; fed the pair loop's times by advance()
   RotZ rot_plus_, rot_minus_;
   PairKernel kernel_ = PairKernel::Scalar;

@@ -45,11 +45,6 @@ struct PairKernelArgs {
   // own, see Engine::forces_body); scatter_all: every particle (one thread).
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
-  // Or null. When set, a and b index the particle arrays above (a compact
-  // view of the pairs' particles) and scatter_a[p], scatter_b[p] are pair
-  // p's particles for the scatter and own_lo / own_hi.
-  const std::int32_t* scatter_a = nullptr;
-  const std::int32_t* scatter_b = nullptr;
   long own_lo = 0, own_hi = 0;
   bool scatter_all = false;
   // Whether force and nxf are written for every touching pair. When false

@@ -196,10 +196,6 @@ inline void store_touching(const PairKernelArgs& g, long p, int a, int b, int k,
     g.nxf[p] = {nx, ny, nz};
   }
   if (g.scatter_force == nullptr) return;
-  if (g.scatter_a != nullptr) {
-    a = g.scatter_a[p];
-    b = g.scatter_b[p];
-  }
   scatter_pair(g, owned(g, a), owned(g, b), a, b, k, fx, fy, fz, nx, ny, nz, Ra, Rb);
 }
 

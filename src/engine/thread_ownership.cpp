@@ -33,10 +33,8 @@ void ThreadOwnership::build(const PairList& pl, long n, int tn) {
     }
     n_ = n;
   }
-  if (static_cast<int>(particle_cut.size()) != tn + 1 || particle_cut.back() != n) particle_cut = cut;
   threads = tn;
-  busy_pairs.assign(tn, 0.0);
-  busy_particles.assign(tn, 0.0);
+  busy.assign(tn, 0.0);
   samples_.clear();
   assign_pairs(pl);
 }
@@ -46,7 +44,8 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
   const int tn = threads;
   pair_cut.assign(tn + 1, np);
   pair_cut[0] = 0;
-  foreign.assign(tn, {});
+  work.assign(tn, {});
+  imports = 0;
   ordered = true;
   if (tn == 1) return;  // one thread: every pair its own
   int t = 1;
@@ -59,7 +58,7 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
       ordered = false;
       pair_cut.assign(tn + 1, np);
       pair_cut[0] = 0;
-      foreign.assign(tn, {});
+      work.assign(tn, {});
       return;
     }
     last_g = g;
@@ -67,53 +66,41 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     // g's owner is t - 1: the last range whose start is at most g.
     const std::int32_t other = g == pl.a[q] ? pl.b[q] : pl.a[q];
     const long to = owner(other);
-    if (to != t - 1) foreign[to].q.push_back(static_cast<std::int32_t>(q));
+    if (to != t - 1) {
+      work[to].q.push_back(static_cast<std::int32_t>(q));
+      work[to].imported.push_back(g);          // its foreign pair reads g
+      work[t - 1].imported.push_back(other);   // g's owner's own pair reads other
+    }
   }
   for (int k = 0; k < tn; ++k) {
-    Foreign& f = foreign[k];
+    Work& f = work[k];
+    std::sort(f.imported.begin(), f.imported.end());
+    f.imported.erase(std::unique(f.imported.begin(), f.imported.end()), f.imported.end());
+    f.import_base = imports;
+    imports += static_cast<long>(f.imported.size());
+  }
+  for (int k = 0; k < tn; ++k) {
+    Work& f = work[k];
     const std::size_t m = f.size();
     f.below = std::lower_bound(f.q.begin(), f.q.end(), pair_cut[k]) - f.q.begin();
     f.a.resize(m);
     f.b.resize(m);
     f.image.resize(m);
     for (std::size_t e = 0; e < m; ++e) {
-      f.a[e] = pl.a[f.q[e]];
-      f.b[e] = pl.b[f.q[e]];
+      f.a[e] = local_index(k, pl.a[f.q[e]]);
+      f.b[e] = local_index(k, pl.b[f.q[e]]);
       f.image[e] = pl.image[f.q[e]];
     }
+    f.history.resize(m);
     f.force.assign(m, Vec3{});
     f.nxf.assign(m, Vec3{});
     f.overlap.assign(m, -1.0);
-    f.particle.assign(f.a.begin(), f.a.end());
-    f.particle.insert(f.particle.end(), f.b.begin(), f.b.end());
-    std::sort(f.particle.begin(), f.particle.end());
-    f.particle.erase(std::unique(f.particle.begin(), f.particle.end()), f.particle.end());
-    auto entry = [&](std::int32_t i) {
-      return static_cast<std::int32_t>(std::lower_bound(f.particle.begin(), f.particle.end(), i) - f.particle.begin());
-    };
-    f.va.resize(m);
-    f.vb.resize(m);
-    for (std::size_t e = 0; e < m; ++e) {
-      f.va[e] = entry(f.a[e]);
-      f.vb[e] = entry(f.b[e]);
-    }
-    const std::size_t nv = f.particle.size();
-    f.vx.resize(nv);
-    f.vv.resize(nv);
-    f.vw.resize(nv);
-    f.vradius.resize(nv);
-    f.vspecies.resize(nv);
-    snapshot(pl, k);
   }
-  // Exports: each thread's particles in other threads' views.
-  for (int k = 0; k < tn; ++k) foreign[k].exported.clear();
+  // Exports: each thread's particles that others import.
   for (int k = 0; k < tn; ++k)
-    for (std::int32_t i : foreign[k].particle) {
-      const int o = static_cast<int>(owner(i));
-      if (o != k) foreign[o].exported.push_back(i);
-    }
+    for (std::int32_t i : work[k].imported) work[owner(i)].exported.push_back(i);
   for (int k = 0; k < tn; ++k) {
-    Foreign& f = foreign[k];
+    Work& f = work[k];
     std::sort(f.exported.begin(), f.exported.end());
     f.exported.erase(std::unique(f.exported.begin(), f.exported.end()), f.exported.end());
     f.ex.resize(f.exported.size());
@@ -121,23 +108,38 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     f.ew.resize(f.exported.size());
   }
   for (int k = 0; k < tn; ++k) {
-    Foreign& f = foreign[k];
-    f.src_thread.resize(f.particle.size());
-    f.src_slot.resize(f.particle.size());
-    for (std::size_t e = 0; e < f.particle.size(); ++e) {
-      const std::int32_t i = f.particle[e];
+    Work& f = work[k];
+    f.import_thread.resize(f.imported.size());
+    f.import_slot.resize(f.imported.size());
+    for (std::size_t e = 0; e < f.imported.size(); ++e) {
+      const std::int32_t i = f.imported[e];
       const int o = static_cast<int>(owner(i));
-      f.src_thread[e] = o;
-      const auto& ex = foreign[o].exported;
-      f.src_slot[e] = o == k ? -1 : static_cast<std::int32_t>(std::lower_bound(ex.begin(), ex.end(), i) - ex.begin());
+      const auto& ex = work[o].exported;
+      f.import_thread[e] = o;
+      f.import_slot[e] = static_cast<std::int32_t>(std::lower_bound(ex.begin(), ex.end(), i) - ex.begin());
     }
   }
 }
 
-void ThreadOwnership::snapshot(const PairList& pl, int tid) {
-  Foreign& f = foreign[tid];
-  f.history.resize(f.size());
+std::int32_t ThreadOwnership::local_index(int tid, std::int32_t i) const {
+  if (i >= cut[tid] && i < cut[tid + 1]) return i;
+  const Work& f = work[tid];
+  const auto it = std::lower_bound(f.imported.begin(), f.imported.end(), i);
+  return static_cast<std::int32_t>(n_ + f.import_base + (it - f.imported.begin()));
+}
+
+void ThreadOwnership::prepare(const PairList& pl, int tid) {
+  Work& f = work[tid];
   for (std::size_t e = 0; e < f.size(); ++e) f.history[e] = pl.history[f.q[e]];
+  if (f.own_filled) return;
+  const long q0 = pair_cut[tid], q1 = pair_cut[tid + 1];
+  f.own_a.resize(static_cast<std::size_t>(q1 - q0));
+  f.own_b.resize(static_cast<std::size_t>(q1 - q0));
+  for (long q = q0; q < q1; ++q) {
+    f.own_a[q - q0] = local_index(tid, pl.a[q]);
+    f.own_b[q - q0] = local_index(tid, pl.b[q]);
+  }
+  f.own_filled = true;
 }
 
 namespace {
@@ -167,19 +169,17 @@ std::vector<long> even_cuts(const std::vector<long>& cut, const std::vector<doub
 bool ThreadOwnership::rebalance(const PairList& pl, long n) {
   const int tn = threads;
   if (tn < 2 || n != n_) return false;
-  samples_.insert(samples_.end(), busy_pairs.begin(), busy_pairs.end());
-  samples_.insert(samples_.end(), busy_particles.begin(), busy_particles.end());
-  const std::size_t steps = samples_.size() / (2 * tn);
+  samples_.insert(samples_.end(), busy.begin(), busy.end());
+  const std::size_t steps = samples_.size() / tn;
   if (steps < kBalanceSteps) return false;
-  std::vector<double> median(2 * tn), one(steps);
-  for (int t = 0; t < 2 * tn; ++t) {
-    for (std::size_t s = 0; s < steps; ++s) one[s] = samples_[s * 2 * tn + t];
+  std::vector<double> median(tn), one(steps);
+  for (int t = 0; t < tn; ++t) {
+    for (std::size_t s = 0; s < steps; ++s) one[s] = samples_[s * tn + t];
     std::nth_element(one.begin(), one.begin() + steps / 2, one.end());
     median[t] = one[steps / 2];
   }
   samples_.clear();
-  particle_cut = even_cuts(particle_cut, std::vector<double>(median.begin() + tn, median.end()), n);
-  std::vector<long> next = even_cuts(cut, std::vector<double>(median.begin(), median.begin() + tn), n);
+  std::vector<long> next = even_cuts(cut, median, n);
   if (next == cut) return false;
   cut.swap(next);
   assign_pairs(pl);
@@ -188,13 +188,15 @@ bool ThreadOwnership::rebalance(const PairList& pl, long n) {
 
 std::size_t ThreadOwnership::bytes() const {
   std::size_t b = 0;
-  for (const auto& f : foreign)
-    b += (f.q.capacity() + f.a.capacity() + f.b.capacity() + f.particle.capacity() + f.va.capacity() +
-          f.vb.capacity() + f.vspecies.capacity()) * sizeof(std::int32_t) + f.image.capacity() +
-         (f.history.capacity() + f.force.capacity() + f.nxf.capacity() + f.vx.capacity() + f.vv.capacity() +
-          f.vw.capacity()) * sizeof(Vec3) +
-         (f.overlap.capacity() + f.vradius.capacity()) * sizeof(double);
-  return b + samples_.capacity() * sizeof(double);
+  for (const auto& f : work)
+    b += (f.imported.capacity() + f.import_thread.capacity() + f.import_slot.capacity() + f.exported.capacity() +
+          f.own_a.capacity() + f.own_b.capacity() + f.q.capacity() + f.a.capacity() + f.b.capacity()) *
+             sizeof(std::int32_t) +
+         f.image.capacity() +
+         (f.ex.capacity() + f.ev.capacity() + f.ew.capacity() + f.history.capacity() + f.force.capacity() +
+          f.nxf.capacity()) * sizeof(Vec3) +
+         f.overlap.capacity() * sizeof(double);
+  return b + (samples_.capacity() + busy.capacity()) * sizeof(double);
 }
 
 }  // namespace shz

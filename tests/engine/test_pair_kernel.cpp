@@ -93,6 +93,12 @@ TEST(PairKernel, ThreadCountsGiveTheSameBits) {
     EXPECT_EQ(e.digest(), ref.digest()) << threads << " threads";
     EXPECT_TRUE(same_bits(e.particles().f, ref.particles().f)) << threads << " threads";
     EXPECT_TRUE(same_bits(e.particles().t, ref.particles().t)) << threads << " threads";
+    // The imports' tail of the arrays (Engine's ImportTail) exists only
+    // during a force evaluation.
+    const std::size_t n = ref.particles().size();
+    for (std::size_t m : {e.particles().x.size(), e.particles().v.size(), e.particles().w.size(),
+                          e.particles().radius.size(), e.particles().species.size()})
+      EXPECT_EQ(m, n) << threads << " threads";
   }
   omp_set_num_threads(saved);
 }

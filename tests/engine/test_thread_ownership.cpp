@@ -69,16 +69,15 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
     for (int t = 0; t < tn; ++t) {
       // Own pairs: exactly those whose generator this thread owns.
       for (long q = own.pair_cut[t]; q < own.pair_cut[t + 1]; ++q) EXPECT_EQ(own.owner(pl.generator(q)), t) << q;
-      const ThreadOwnership::Foreign& f = own.foreign[t];
+      const ThreadOwnership::Work& f = own.work[t];
       EXPECT_TRUE(std::is_sorted(f.q.begin(), f.q.end()));
       EXPECT_EQ(f.below, std::lower_bound(f.q.begin(), f.q.end(), own.pair_cut[t]) - f.q.begin());
       for (std::size_t e = 0; e < f.size(); ++e) {
         const std::int32_t q = f.q[e];
         ++seen_foreign[q];
-        EXPECT_EQ(f.a[e], pl.a[q]);
-        EXPECT_EQ(f.b[e], pl.b[q]);
+        EXPECT_EQ(own.particle_of(t, f.a[e]), pl.a[q]);
+        EXPECT_EQ(own.particle_of(t, f.b[e]), pl.b[q]);
         EXPECT_EQ(f.image[e], pl.image[q]);
-        EXPECT_EQ(f.history[e], pl.history[q]);
         crossing_images += pl.image[q] != 0;
       }
     }
@@ -91,7 +90,7 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
       crossing += crosses;
       ASSERT_EQ(seen_foreign[q], crosses ? 1 : 0) << q;
       if (crosses) {
-        const auto& fq = own.foreign[own.owner(o)].q;
+        const auto& fq = own.work[own.owner(o)].q;
         EXPECT_TRUE(std::binary_search(fq.begin(), fq.end(), static_cast<std::int32_t>(q))) << q;
       }
     }
@@ -100,50 +99,78 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
   EXPECT_GT(crossing_images, 10);
 }
 
-// The foreign pairs' view (Engine::forces_body reads their particles from
-// it): va / vb name the pair's own particles, each view entry comes from its
-// owner (the thread itself, or the other thread's export buffer at
-// src_slot), and every thread exports exactly its particles that others'
-// views hold.
-TEST(ThreadOwnership, ForeignViewsAndExportsNameTheRightParticles) {
+// What each thread reads (Engine::forces_body): its own particles at their
+// indices and exactly the other threads' particles that its pairs take part
+// in at its imports, each copied from its owner's export buffer; every
+// thread exports exactly its particles that others import; prepare() gives
+// the own pairs' renumbered a, b and the foreign pairs' histories.
+TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
   const long n = 3000;
   const PairList pl = random_list(n, 11);
   for (int tn : {2, 3, 5}) {
     ThreadOwnership own;
     own.build(pl, n, tn);
     ASSERT_TRUE(own.ordered);
-    std::vector<std::vector<std::int32_t>> wanted(tn);  // per owner: what others' views hold
-    long imported = 0;
+    std::vector<std::vector<std::int32_t>> wanted(tn);  // per owner: what others import
+    long imports = 0;
     for (int t = 0; t < tn; ++t) {
-      const ThreadOwnership::Foreign& f = own.foreign[t];
-      ASSERT_EQ(f.va.size(), f.size());
-      ASSERT_EQ(f.vb.size(), f.size());
-      EXPECT_TRUE(std::is_sorted(f.particle.begin(), f.particle.end()));
-      EXPECT_EQ(std::adjacent_find(f.particle.begin(), f.particle.end()), f.particle.end());  // distinct
-      for (std::size_t e = 0; e < f.size(); ++e) {
-        EXPECT_EQ(f.particle[f.va[e]], f.a[e]);
-        EXPECT_EQ(f.particle[f.vb[e]], f.b[e]);
+      own.prepare(pl, t);
+      const ThreadOwnership::Work& f = own.work[t];
+      // Its imports: the other threads' particles of its own and foreign pairs.
+      std::vector<std::int32_t> needed;
+      auto note = [&](std::int32_t i) {
+        if (own.owner(i) != t) needed.push_back(i);
+      };
+      for (long q = own.pair_cut[t]; q < own.pair_cut[t + 1]; ++q) {
+        note(pl.a[q]);
+        note(pl.b[q]);
       }
-      ASSERT_EQ(f.vx.size(), f.particle.size());
-      ASSERT_EQ(f.src_thread.size(), f.particle.size());
-      for (std::size_t e = 0; e < f.particle.size(); ++e) {
-        const std::int32_t i = f.particle[e];
-        ASSERT_EQ(f.src_thread[e], own.owner(i));
-        if (f.src_thread[e] == t) continue;
-        ++imported;
-        const ThreadOwnership::Foreign& src = own.foreign[f.src_thread[e]];
-        ASSERT_GE(f.src_slot[e], 0);
-        ASSERT_LT(f.src_slot[e], static_cast<std::int32_t>(src.exported.size()));
-        EXPECT_EQ(src.exported[f.src_slot[e]], i);
-        wanted[f.src_thread[e]].push_back(i);
+      for (std::int32_t q : f.q) {
+        note(pl.a[q]);
+        note(pl.b[q]);
+      }
+      std::sort(needed.begin(), needed.end());
+      needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+      EXPECT_EQ(f.imported, needed) << tn << " threads, thread " << t;
+      EXPECT_EQ(f.import_base, imports);
+      imports += static_cast<long>(f.imported.size());
+      // Every index the kernel reads is its own particle or one of its imports.
+      auto local_ok = [&](std::int32_t j) {
+        return (j >= own.cut[t] && j < own.cut[t + 1]) ||
+               (j >= n + f.import_base && j < n + f.import_base + static_cast<long>(f.imported.size()));
+      };
+      const long q0 = own.pair_cut[t];
+      ASSERT_EQ(f.own_a.size(), static_cast<std::size_t>(own.pair_cut[t + 1] - q0));
+      ASSERT_EQ(f.own_b.size(), f.own_a.size());
+      for (long q = q0; q < own.pair_cut[t + 1]; ++q) {
+        ASSERT_TRUE(local_ok(f.own_a[q - q0]) && local_ok(f.own_b[q - q0])) << q;
+        EXPECT_EQ(own.particle_of(t, f.own_a[q - q0]), pl.a[q]);
+        EXPECT_EQ(own.particle_of(t, f.own_b[q - q0]), pl.b[q]);
+      }
+      for (std::size_t e = 0; e < f.size(); ++e) {
+        ASSERT_TRUE(local_ok(f.a[e]) && local_ok(f.b[e])) << e;
+        EXPECT_EQ(f.history[e], pl.history[f.q[e]]);
+      }
+      ASSERT_EQ(f.import_thread.size(), f.imported.size());
+      ASSERT_EQ(f.import_slot.size(), f.imported.size());
+      for (std::size_t e = 0; e < f.imported.size(); ++e) {
+        const std::int32_t i = f.imported[e];
+        ASSERT_EQ(f.import_thread[e], own.owner(i));
+        ASSERT_NE(f.import_thread[e], t);
+        const ThreadOwnership::Work& src = own.work[f.import_thread[e]];
+        ASSERT_GE(f.import_slot[e], 0);
+        ASSERT_LT(f.import_slot[e], static_cast<std::int32_t>(src.exported.size()));
+        EXPECT_EQ(src.exported[f.import_slot[e]], i);
+        wanted[f.import_thread[e]].push_back(i);
       }
     }
-    EXPECT_GT(imported, 0) << tn;  // the random list crosses the cuts
+    EXPECT_EQ(own.imports, imports);
+    EXPECT_GT(imports, 0) << tn;  // the random list crosses the cuts
     for (int t = 0; t < tn; ++t) {
       std::sort(wanted[t].begin(), wanted[t].end());
       wanted[t].erase(std::unique(wanted[t].begin(), wanted[t].end()), wanted[t].end());
-      EXPECT_EQ(own.foreign[t].exported, wanted[t]) << tn << " threads, thread " << t;
-      EXPECT_EQ(own.foreign[t].ex.size(), wanted[t].size());
+      EXPECT_EQ(own.work[t].exported, wanted[t]) << tn << " threads, thread " << t;
+      EXPECT_EQ(own.work[t].ex.size(), wanted[t].size());
     }
   }
 }
@@ -157,7 +184,8 @@ TEST(ThreadOwnership, ListOutOfGeneratorOrderHasNoForeignPairs) {
   ThreadOwnership own;
   own.build(pl, n, 2);
   EXPECT_FALSE(own.ordered);
-  EXPECT_EQ(own.foreign[0].size() + own.foreign[1].size(), 0u);
+  EXPECT_EQ(own.work[0].size() + own.work[1].size(), 0u);
+  EXPECT_EQ(own.imports, 0);
 }
 
 // A restored list out of generator order (the engine never builds one) is
