@@ -39,12 +39,27 @@ void ThreadOwnership::build(const PairList& pl, long n, int tn) {
   assign_pairs(pl);
 }
 
+void ThreadOwnership::Work::clear() {
+  for (auto* v : {&imported, &import_thread, &import_slot, &exported, &own_a, &own_b, &q, &a, &b}) v->clear();
+  for (auto* v : {&ex, &ev, &ew, &history, &force, &nxf}) v->clear();
+  image.clear();
+  overlap.clear();
+  import_base = 0;
+  below = 0;
+  own_filled = false;
+}
+
+void ThreadOwnership::reset_work(int tn) {
+  work.resize(static_cast<std::size_t>(tn));
+  for (Work& f : work) f.clear();
+}
+
 void ThreadOwnership::assign_pairs(const PairList& pl) {
   const long np = static_cast<long>(pl.size());
   const int tn = threads;
   pair_cut.assign(tn + 1, np);
   pair_cut[0] = 0;
-  work.assign(tn, {});
+  reset_work(tn);
   imports = 0;
   ordered = true;
   if (tn == 1) return;  // one thread: every pair its own
@@ -58,7 +73,7 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
       ordered = false;
       pair_cut.assign(tn + 1, np);
       pair_cut[0] = 0;
-      work.assign(tn, {});
+      reset_work(tn);
       return;
     }
     last_g = g;

@@ -80,6 +80,9 @@ struct ThreadOwnership {
     std::vector<double> overlap;
     long below = 0;  // how many of q are < pair_cut[t]
     std::size_t size() const { return q.size(); }
+    // Empty, keeping the arrays' storage: a build after every rebuild of the
+    // list would otherwise allocate (and fault in) them afresh.
+    void clear();
   };
   std::vector<Work> work;
   long imports = 0;  // all threads' imports: the tail the particle arrays need
@@ -118,6 +121,7 @@ struct ThreadOwnership {
 
  private:
   void assign_pairs(const PairList& pl);
+  void reset_work(int tn);  // work for tn threads, every one cleared
   long n_ = -1;                  // particles the cut was made for
   std::vector<double> samples_;  // busy of the recorded steps, thread-major per step
 };
