@@ -87,15 +87,15 @@ class ImportTail {
  public:
   ImportTail(Particles& p, long imports) : p_(p), n_(p.size()) {
     if (imports <= 0) return;
-    const std::size_t need = n_ + static_cast<std::size_t>(imports);
-    if (p_.x.capacity() < need) {
-      const std::size_t cap = need + need / 256 + 64;
-      p_.x.reserve(cap);
-      p_.v.reserve(cap);
-      p_.w.reserve(cap);
-      p_.radius.reserve(cap);
-      p_.species.reserve(cap);
-    }
+    const std::size_t need = n_ + static_cast<std::size_t>(imports), room = need + need / 256 + 64;
+    auto reserve = [&](auto& v) {
+      if (v.capacity() < need) v.reserve(room);
+    };
+    reserve(p_.x);
+    reserve(p_.v);
+    reserve(p_.w);
+    reserve(p_.radius);
+    reserve(p_.species);
     resize(need);
   }
   ~ImportTail() { resize(n_); }
