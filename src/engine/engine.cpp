@@ -568,12 +568,10 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
 }
 
 // Thread tid's share of the copies across threads (engine/thread_ownership.hpp),
-// before the barrier at the start of the pair loop: its foreign pairs'
-// histories (their owners overwrite them after that barrier), and the x, v,
-// w of its particles that other threads import, into its export buffer (its
-// own cache lines, which the importers then read).
+// before the barrier at the start of the pair loop: the x, v, w of its
+// particles that other threads import, into its export buffer (its own
+// cache lines, which the importers then read).
 void Engine::export_particles(int tid) {
-  own_.prepare(pairs_, tid);
   ThreadOwnership::Work& f = own_.work[tid];
   const Vec3* x = p_.x.data();
   const Vec3* v = p_.v.data();
@@ -668,6 +666,9 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   } else if (owned) {
     // Foreign pairs below this thread's own, its own, foreign pairs above,
     // every particle read from this thread's own particles or its imports.
+    // Its foreign pairs' histories are copied before the barrier, after
+    // which their owners overwrite them.
+    own_.prepare(pairs_, tid);
     export_particles(tid);
 #pragma omp barrier
     clock0 = omp_get_wtime();

@@ -148,8 +148,7 @@ class Engine {
   // since the last rebuild.
   double kick_and_drift(long i, double dt, double h, const RotZ& spin);
   // Thread tid's copies across threads in forces_body (engine.cpp): before
-  // the pair loop's barrier its exports (and its foreign pairs' histories),
-  // after it its imports.
+  // the pair loop's barrier its exports, after it its imports.
   void export_particles(int tid);
   void import_particles(int tid);
   void ensure_forces();

@@ -66,7 +66,7 @@ struct ThreadOwnership {
     std::vector<Vec3> ex, ev, ew;
     // Its own pairs' a and b with imported particles renumbered into the
     // tail (pair pair_cut[t] + k at k), filled by the thread itself
-    // (Engine::forces_body) once per build: own_filled.
+    // (prepare, from Engine::forces_body) once per build: own_filled.
     std::vector<std::int32_t> own_a, own_b;
     bool own_filled = false;
     // Its foreign pairs as a list of their own (ascending pair indices q;
