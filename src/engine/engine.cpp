@@ -74,48 +74,47 @@ void point_at_list(PairKernelArgs& g, List& list) {
   g.overlap = list.overlap.data();
 }
 
-// The tail of the particle arrays that a force evaluation on several threads
-// reads the threads' imports from (engine/thread_ownership.hpp): x, v, w,
-// radius and species grow by `imports` entries for the guard's lifetime and
-// shrink back after, so that outside a force evaluation every array holds
-// exactly the n particles. Capacity is reserved once with some room (a
-// rebalance changes the imports by a few), so that the growth neither
-// reallocates nor (as a plain resize past the capacity would) doubles it.
-// The threads fill their own entries (Engine::forces_body); the zeros that
-// resize writes first are never read.
-class ImportTail {
- public:
-  ImportTail(Particles& p, long imports) : p_(p), n_(p.size()) {
-    if (imports <= 0) return;
-    const std::size_t need = n_ + static_cast<std::size_t>(imports), room = need + need / 256 + 64;
-    auto reserve = [&](auto& v) {
-      if (v.capacity() < need) v.reserve(room);
-    };
-    reserve(p_.x);
-    reserve(p_.v);
-    reserve(p_.w);
-    reserve(p_.radius);
-    reserve(p_.species);
-    resize(need);
-  }
-  ~ImportTail() { resize(n_); }
-  ImportTail(const ImportTail&) = delete;
-  ImportTail& operator=(const ImportTail&) = delete;
-
- private:
-  void resize(std::size_t m) {
-    if (p_.x.size() == m) return;
-    p_.x.resize(m);
-    p_.v.resize(m);
-    p_.w.resize(m);
-    p_.radius.resize(m);
-    p_.species.resize(m);
-  }
-  Particles& p_;
-  std::size_t n_;
-};
-
 }  // namespace
+
+// The imports' tail of x, v, w, radius and species (engine/thread_ownership.hpp,
+// at indices n and up): grown to n + own_.imports before a force evaluation
+// and kept across the steps of one run() (drift_next), trimmed before a
+// rebuild (which re-sorts the arrays) and at the end of the run, so that
+// outside the engine's steps every array holds exactly the n particles.
+// Why kept rather than grown and trimmed at every step: the growth
+// zero-fills ~1 400 entries x 84 B on the master thread, and the importing
+// thread's first writes then take those lines from the master's cache,
+// ~7.6 us of a ~1 ms soft 2-thread step (measured, 2026-12-20). Capacity is
+// reserved with some room (a rebalance changes the imports by a few), so
+// that a growth neither reallocates nor (as a plain resize past the capacity
+// would) doubles it. The threads fill their own entries (forces_body); the
+// zeros that resize writes are never read.
+void Engine::grow_tail() {
+  const std::size_t n = p_.size(), need = n + static_cast<std::size_t>(own_.imports);
+  if (p_.x.size() == need) return;
+  const std::size_t room = need + need / 256 + 64;
+  auto fit = [&](auto& v) {
+    if (v.capacity() < need) v.reserve(room);
+    v.resize(need);
+  };
+  fit(p_.x);
+  fit(p_.v);
+  fit(p_.w);
+  fit(p_.radius);
+  fit(p_.species);
+  tail_static_ = false;
+}
+
+void Engine::trim_tail() {
+  const std::size_t n = p_.size();
+  if (p_.x.size() == n) return;
+  p_.x.resize(n);
+  p_.v.resize(n);
+  p_.w.resize(n);
+  p_.radius.resize(n);
+  p_.species.resize(n);
+  tail_static_ = false;
+}
 
 Engine::Engine(Particles particles, WallSet walls, Wedge wedge, PairTable table, EngineConfig cfg)
     : p_(std::move(particles)), walls_(std::move(walls)), wedge_(wedge), table_(std::move(table)), cfg_(cfg) {
@@ -209,9 +208,8 @@ void Engine::advance(bool store, bool drift_next) {
   }
   // Every thread of the team writes its own (forces_body).
   if (drift_next) std::fill(drift_max_d2_.begin(), drift_max_d2_.end(), 0.0);
+  grow_tail();
   {
-    // Trimmed again before a rebuild, which forces_and_kick follows with its own.
-    const ImportTail tail(p_, own_.imports);
     if (drifted) {
       if (!(max_d2 > half_skin2 || need_rebuild_)) {
 #pragma omp parallel
@@ -239,6 +237,7 @@ void Engine::advance(bool store, bool drift_next) {
   ++phase_.steps;
   if (max_d2 > half_skin2 || need_rebuild_) {
     const double r0 = omp_get_wtime();
+    trim_tail();
     rebuild();
     const double r1 = omp_get_wtime();
     phase_.neighbour += r1 - r0;
@@ -253,7 +252,8 @@ void Engine::advance(bool store, bool drift_next) {
     // follows the rebuild's passes over memory.
     if (cfg_.prefetch_from < 0) prefetch_tuner_.record(pairs_done_clock_ - c1);
     phase_.particles += c3 - pairs_done_clock_;
-    own_.rebalance(pairs_, n);
+    after_forces(n);
+    if (!drift_next) trim_tail();
   }
   drifted_ = drift_next;
   ++steps_;
@@ -546,14 +546,16 @@ void Engine::rebuild() {
 
 void Engine::ensure_ownership() {
   const int tn = omp_get_max_threads();
-  if (!own_.valid(tn)) own_.build(pairs_, static_cast<long>(p_.size()), tn);
+  if (own_.valid(tn)) return;
+  own_.build(pairs_, static_cast<long>(p_.size()), tn);
+  tail_static_ = false;
 }
 
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
   const long n = static_cast<long>(p_.size());
   ensure_thread_scratch();
   ensure_ownership();
-  const ImportTail tail(p_, own_.imports);
+  grow_tail();
 #pragma omp parallel
   {
     // The scatter's accumulators start at +0 (the drift does this in step()).
@@ -564,7 +566,18 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
     }
     forces_body(pair_dt, wall_dt, h, store, drift_next);
   }
-  own_.rebalance(pairs_, n);
+  after_forces(n);
+  if (!drift_next) trim_tail();
+}
+
+void Engine::after_forces(long n) {
+  if (!own_.valid(team_)) {
+    own_.invalidate();
+    tail_static_ = false;
+    return;
+  }
+  tail_static_ = true;
+  if (own_.rebalance(pairs_, n)) tail_static_ = false;
 }
 
 // Thread tid's share of the copies across threads (engine/thread_ownership.hpp),
@@ -585,9 +598,10 @@ void Engine::export_particles(int tid) {
 }
 
 // After that barrier: thread tid's imports, from their owners' export
-// buffers (x, v, w) and the arrays (radius and species, never written
-// between re-sorts), into its entries of the arrays' tail (ImportTail).
-// The same values as the owners' arrays hold: the same bits.
+// buffers (x, v, w) and, unless the tail still holds them (tail_static_),
+// the arrays (radius and species, never written between re-sorts), into its
+// entries of the arrays' tail (grow_tail). The same values as the owners'
+// arrays hold: the same bits.
 void Engine::import_particles(int tid) {
   const ThreadOwnership::Work& f = own_.work[tid];
   const long n = static_cast<long>(p_.size());
@@ -598,11 +612,16 @@ void Engine::import_particles(int tid) {
   std::int32_t* species = p_.species.data();
   for (std::size_t e = 0; e < f.imported.size(); ++e) {
     const ThreadOwnership::Work& src = own_.work[f.import_thread[e]];
-    const std::int32_t k = f.import_slot[e], i = f.imported[e];
+    const std::int32_t k = f.import_slot[e];
     const long j = n + f.import_base + static_cast<long>(e);
     x[j] = src.ex[k];
     v[j] = src.ev[k];
     w[j] = src.ew[k];
+  }
+  if (tail_static_) return;
+  for (std::size_t e = 0; e < f.imported.size(); ++e) {
+    const std::int32_t i = f.imported[e];
+    const long j = n + f.import_base + static_cast<long>(e);
     radius[j] = radius[i];
     species[j] = species[i];
   }
@@ -665,9 +684,8 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     pair_fn_(args, 0, np);
   } else if (owned) {
     // Foreign pairs below this thread's own, its own, foreign pairs above,
-    // every particle read from this thread's own particles or its imports.
-    // Its foreign pairs' histories are copied before the barrier, after
-    // which their owners overwrite them.
+    // every particle read from this thread's own particles or its imports,
+    // the foreign ones on their own copy of their histories.
     own_.prepare(pairs_, tid);
     export_particles(tid);
 #pragma omp barrier
@@ -697,6 +715,7 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     args.scatter_all = true;
     pair_fn_(args, 0, np);
   }
+  if (tid == 0) team_ = tn;
   // No thread reads another's particles in its pairs, and each adds into its
   // own particles only: it goes on to them right away. Only when thread 0
   // evaluated every pair must the others wait for it.

@@ -154,6 +154,12 @@ class Engine {
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
   void ensure_ownership();       // own_ for the next team (serial, before the parallel region)
+  void grow_tail();              // the imports' tail of the particle arrays (engine.cpp)
+  void trim_tail();
+  // Serial, after every force evaluation: own_ invalidated if it was not
+  // made for the team that ran (team_), else the tail marked as holding the
+  // imports' radius and species, and the cuts rebalanced.
+  void after_forces(long n);
   // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
   void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
   void advance(bool store_pair_results, bool drift_next);
@@ -174,6 +180,10 @@ class Engine {
   // (engine/thread_ownership.hpp); ensure_ownership builds it for the next
   // team when the list, the particles or the team changed.
   ThreadOwnership own_;
+  // The team size of the last force evaluation (forces_body). When own_
+  // was not made for it, its foreign pairs were not evaluated and their
+  // copies of the histories are stale: after_forces invalidates own_.
+  int team_ = 0;
   PhaseTimes phase_;
   double pairs_done_clock_ = 0;  // thread 0's clock when its pair loop ended
   PrefetchTuner prefetch_tuner_;  // with prefetch_from = -1; fed the pair loop's times by advance()
@@ -194,6 +204,9 @@ class Engine {
   bool drifted_ = false;
   std::vector<double> drift_max_d2_;
   bool have_forces_ = false;
+  // The imports' tail (grow_tail) holds their radius and species for own_
+  // as it is: the threads copy only x, v, w into it.
+  bool tail_static_ = false;
 
 };
 

@@ -101,15 +101,18 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     f.a.resize(m);
     f.b.resize(m);
     f.image.resize(m);
-    for (std::size_t e = 0; e < m; ++e) {
-      f.a[e] = local_index(k, pl.a[f.q[e]]);
-      f.b[e] = local_index(k, pl.b[f.q[e]]);
-      f.image[e] = pl.image[f.q[e]];
-    }
     f.history.resize(m);
+    f.overlap.resize(m);
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::int32_t q = f.q[e];
+      f.a[e] = local_index(k, pl.a[q]);
+      f.b[e] = local_index(k, pl.b[q]);
+      f.image[e] = pl.image[q];
+      f.history[e] = pl.history[q];
+      f.overlap[e] = pl.overlap[q];
+    }
     f.force.assign(m, Vec3{});
     f.nxf.assign(m, Vec3{});
-    f.overlap.assign(m, -1.0);
   }
   // Exports: each thread's particles that others import.
   for (int k = 0; k < tn; ++k)
@@ -145,7 +148,6 @@ std::int32_t ThreadOwnership::local_index(int tid, std::int32_t i) const {
 
 void ThreadOwnership::prepare(const PairList& pl, int tid) {
   Work& f = work[tid];
-  for (std::size_t e = 0; e < f.size(); ++e) f.history[e] = pl.history[f.q[e]];
   if (f.own_filled) return;
   const long q0 = pair_cut[tid], q1 = pair_cut[tid + 1];
   f.own_a.resize(static_cast<std::size_t>(q1 - q0));

@@ -10,10 +10,14 @@
 //    order; it writes their history, overlap and results;
 //  - its foreign ones: pairs listed by another thread's particle whose other
 //    particle is its own (across the cut, or through a wedge image). It
-//    evaluates them again with the same pair kernel (the same bits), with
-//    their history from before this step (copied at the start of every force
-//    evaluation, before their owner overwrites the list's), and adds only
-//    into its own particle's accumulators.
+//    evaluates them again with the same pair kernel (the same bits), and
+//    adds only into its own particle's accumulators. It keeps their
+//    histories and overlaps in a copy of its own, taken from the list when
+//    the ownership is built: since it evaluates them at every force
+//    evaluation on the same values as their owner, its copy stays equal to
+//    the list's, bit for bit. (Copied from the list at every evaluation
+//    instead, the histories were scattered over lines the owner had written
+//    a step before: ~10 us per soft 2-thread step, 2026-12-20.)
 // Each thread visits its pairs in pair order (foreign ones below its range,
 // its own, foreign ones above), so every particle's forces are added in pair
 // order, as on one thread: the results do not depend on the thread count.
@@ -22,7 +26,7 @@
 // No thread reads another's particle arrays during a force evaluation: the
 // other threads' particles that its pairs (own and foreign) take part in are
 // its imports, which it reads from the tail of the particle arrays (indices
-// n + import_base + e, Engine's ImportTail) after copying them there from
+// n + import_base + e, Engine::grow_tail) after copying them there from
 // their owners' export buffers; its pairs' particle indices are renumbered
 // into that tail (own_a, own_b; the foreign pairs' a, b). Why: a thread's
 // particles that the others read lie near the cut in space but spread over
@@ -71,9 +75,9 @@ struct ThreadOwnership {
     bool own_filled = false;
     // Its foreign pairs as a list of their own (ascending pair indices q;
     // a, b renumbered like own_a, own_b; image copied), which the pair
-    // kernel runs on as on any list: history holds their histories before
-    // this step (its updates are thrown away), overlap, force and nxf are
-    // scratch.
+    // kernel runs on as on any list: history and overlap are their own copy
+    // (equal to the list's after every force evaluation, see above), force
+    // and nxf are scratch.
     std::vector<std::int32_t> q, a, b;
     std::vector<std::int8_t> image;
     std::vector<Vec3> history, force, nxf;
@@ -96,9 +100,8 @@ struct ThreadOwnership {
   // from a cost model (each particle 1.2 units plus one per pair it
   // listed). Then the pair cuts, the foreign lists, imports and exports.
   void build(const PairList& pl, long n, int tn);
-  // Thread tid: the histories of its foreign pairs, and (once per build)
-  // own_a, own_b. At the start of a force evaluation, before the barrier
-  // after which the pairs' owners overwrite the list's histories.
+  // Thread tid, at the start of a force evaluation: own_a, own_b, once per
+  // build (the thread fills them itself, so they sit in its own caches).
   void prepare(const PairList& pl, int tid);
   // Thread tid's particle index i as the kernel reads it: its own as they
   // are, another thread's at its import in the tail.

@@ -45,6 +45,7 @@ PairList random_list(long n, std::uint64_t seed) {
   pl.history.resize(pl.a.size());
   for (std::size_t q = 0; q < pl.a.size(); ++q) pl.history[q] = {1.0 * q, -2.0 * q, 0.5};
   pl.resize_results();
+  for (std::size_t q = 0; q < pl.a.size(); ++q) pl.overlap[q] = 0.25 * static_cast<double>(q) - 3.0;
   return pl;
 }
 
@@ -103,7 +104,8 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
 // indices and exactly the other threads' particles that its pairs take part
 // in at its imports, each copied from its owner's export buffer; every
 // thread exports exactly its particles that others import; prepare() gives
-// the own pairs' renumbered a, b and the foreign pairs' histories.
+// the own pairs' renumbered a, b, and the build the foreign pairs' own copies
+// of their histories and overlaps.
 TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
   const long n = 3000;
   const PairList pl = random_list(n, 11);
@@ -150,6 +152,7 @@ TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
       for (std::size_t e = 0; e < f.size(); ++e) {
         ASSERT_TRUE(local_ok(f.a[e]) && local_ok(f.b[e])) << e;
         EXPECT_EQ(f.history[e], pl.history[f.q[e]]);
+        EXPECT_EQ(f.overlap[e], pl.overlap[f.q[e]]);
       }
       ASSERT_EQ(f.import_thread.size(), f.imported.size());
       ASSERT_EQ(f.import_slot.size(), f.imported.size());
