@@ -252,7 +252,7 @@ void Engine::advance(bool store, bool drift_next) {
     // follows the rebuild's passes over memory.
     if (cfg_.prefetch_from < 0) prefetch_tuner_.record(pairs_done_clock_ - c1);
     phase_.particles += c3 - pairs_done_clock_;
-    after_forces(n);
+    after_forces(n, drift_next);
     if (!drift_next) trim_tail();
   }
   drifted_ = drift_next;
@@ -262,6 +262,7 @@ void Engine::advance(bool store, bool drift_next) {
 
 void Engine::rebuild() {
   const std::size_t n = p_.size();
+  exports_ready_ = false;  // the particles move to new indices, some turn with the wedge
   // Temporaries of the rebuild (freed at the end: a rebuild every ~100 steps
   // makes their allocation negligible, and keeping them would add ~40 % to the
   // memory held between rebuilds).
@@ -549,6 +550,7 @@ void Engine::ensure_ownership() {
   if (own_.valid(tn)) return;
   own_.build(pairs_, static_cast<long>(p_.size()), tn);
   tail_static_ = false;
+  exports_ready_ = false;
 }
 
 void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool store, bool drift_next) {
@@ -566,34 +568,48 @@ void Engine::forces_and_kick(double pair_dt, double wall_dt, double h, bool stor
     }
     forces_body(pair_dt, wall_dt, h, store, drift_next);
   }
-  after_forces(n);
+  after_forces(n, drift_next);
   if (!drift_next) trim_tail();
 }
 
-void Engine::after_forces(long n) {
+void Engine::after_forces(long n, bool drift_next) {
+  exports_ready_ = false;
   if (!own_.valid(team_)) {
     own_.invalidate();
     tail_static_ = false;
     return;
   }
   tail_static_ = true;
-  if (own_.rebalance(pairs_, n)) tail_static_ = false;
+  if (own_.rebalance(pairs_, n)) {
+    tail_static_ = false;
+    return;
+  }
+  // The particle loop wrote the next evaluation's exports (forces_body's
+  // export_next) for the exports as they still are.
+  if (drift_next && team_ > 1 && own_.ordered) {
+    exports_ready_ = true;
+    export_buffer_ = 1 - export_buffer_;
+  }
 }
 
 // Thread tid's share of the copies across threads (engine/thread_ownership.hpp),
-// before the barrier at the start of the pair loop: the x, v, w of its
-// particles that other threads import, into its export buffer (its own
-// cache lines, which the importers then read).
-void Engine::export_particles(int tid) {
+// before the barrier at the start of the pair loop when the last particle
+// loop did not write them (exports_ready_): the x, v, w of its particles that
+// other threads import, into its export buffer `buffer` (its own cache lines,
+// which the importers then read).
+void Engine::export_particles(int tid, int buffer) {
   ThreadOwnership::Work& f = own_.work[tid];
   const Vec3* x = p_.x.data();
   const Vec3* v = p_.v.data();
   const Vec3* w = p_.w.data();
+  Vec3* ex = f.ex[buffer].data();
+  Vec3* ev = f.ev[buffer].data();
+  Vec3* ew = f.ew[buffer].data();
   for (std::size_t k = 0; k < f.exported.size(); ++k) {
     const std::int32_t i = f.exported[k];
-    f.ex[k] = x[i];
-    f.ev[k] = v[i];
-    f.ew[k] = w[i];
+    ex[k] = x[i];
+    ev[k] = v[i];
+    ew[k] = w[i];
   }
 }
 
@@ -602,7 +618,7 @@ void Engine::export_particles(int tid) {
 // the arrays (radius and species, never written between re-sorts), into its
 // entries of the arrays' tail (grow_tail). The same values as the owners'
 // arrays hold: the same bits.
-void Engine::import_particles(int tid) {
+void Engine::import_particles(int tid, int buffer) {
   const ThreadOwnership::Work& f = own_.work[tid];
   const long n = static_cast<long>(p_.size());
   Vec3* x = p_.x.data();
@@ -614,9 +630,9 @@ void Engine::import_particles(int tid) {
     const ThreadOwnership::Work& src = own_.work[f.import_thread[e]];
     const std::int32_t k = f.import_slot[e];
     const long j = n + f.import_base + static_cast<long>(e);
-    x[j] = src.ex[k];
-    v[j] = src.ev[k];
-    w[j] = src.ew[k];
+    x[j] = src.ex[buffer][k];
+    v[j] = src.ev[buffer][k];
+    w[j] = src.ew[buffer][k];
   }
   if (tail_static_) return;
   for (std::size_t e = 0; e < f.imported.size(); ++e) {
@@ -686,11 +702,19 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     // Foreign pairs below this thread's own, its own, foreign pairs above,
     // every particle read from this thread's own particles or its imports,
     // the foreign ones on their own copy of their histories.
+    //
+    // The imports come from the owners' export buffers: written by the last
+    // particle loop when it drifted the particles (exports_ready_; that
+    // force evaluation's parallel region has ended, so no barrier is needed),
+    // else here, before a barrier. Every thread sees the same
+    // exports_ready_, so all or none meet the barrier.
     own_.prepare(pairs_, tid);
-    export_particles(tid);
+    if (!exports_ready_) {
+      export_particles(tid, export_buffer_);
 #pragma omp barrier
+    }
     clock0 = omp_get_wtime();
-    import_particles(tid);
+    import_particles(tid, export_buffer_);
     ThreadOwnership::Work& f = own_.work[tid];
     PairKernelArgs fa = args;
     point_at_list(fa, f);
@@ -731,6 +755,15 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
   // With drift_next: the next step's drift, and its largest displacement.
   const RotZ spin = drift_next ? RotZ::angle(glued_omega_ * cfg_.dt) : RotZ{};
   double local_max_d2 = 0;
+  // With drift_next on several threads: the next force evaluation's
+  // exports, into the buffer its imports will read (the other one), as each
+  // exported particle's x, v, w get their final values (after_forces).
+  const bool export_next = drift_next && owned;
+  ThreadOwnership::Work* exports = export_next ? &own_.work[tid] : nullptr;
+  const int next_buffer = 1 - export_buffer_;
+  std::size_t ek = 0;
+  const std::size_t ne = export_next ? exports->exported.size() : 0;
+  long next_export = ne > 0 ? exports->exported[0] : p1;
   // Per particle: walls, gravity, damping, half kick.
   // No barrier of its own: forces_body is always the last thing in its
   // parallel region, whose end is one.
@@ -794,6 +827,13 @@ void Engine::forces_body(double pair_dt, double wall_dt, double h, bool store, b
     }
     disk_torque_[i] = disk_tz;
     if (drift_next && m != kFree) local_max_d2 = std::max(local_max_d2, kick_and_drift(i, cfg_.dt, h, spin));
+    if (i == next_export) {
+      exports->ex[next_buffer][ek] = p_.x[i];
+      exports->ev[next_buffer][ek] = v[i];
+      exports->ew[next_buffer][ek] = w[i];
+      ++ek;
+      next_export = ek < ne ? exports->exported[ek] : p1;
+    }
   }
   if (drift_next) drift_max_d2_[tid] = local_max_d2;
   if (tn > 1 && own_.valid(tn)) own_.busy[tid] = omp_get_wtime() - clock0;
@@ -1015,6 +1055,7 @@ void Engine::restore(const DataBundle& b) {
     throw std::runtime_error("engine state: inconsistent pair arrays");
   pairs_ = std::move(pl);
   own_.invalidate();
+  exports_ready_ = false;
   disk_torque_ = b.doubles("engine/disk_torque");
   for (int wi = 0; wi < kMaxWalls; ++wi) wall_force_[wi] = get_vec3(b, "engine/wall_force_" + std::to_string(wi));
   for (int wi = 0; wi < walls_.count(); ++wi)

@@ -93,7 +93,10 @@ class Engine {
   void set_damping(double d) { cfg_.damping = d; }
   // Changes to particles (e.g. gluing) must be followed by invalidate().
   Particles& particles_mut() { return p_; }
-  void invalidate() { need_rebuild_ = true; }
+  void invalidate() {
+    need_rebuild_ = true;
+    exports_ready_ = false;
+  }
 
   const Particles& particles() const { return p_; }
   const PairList& pairs() const { return pairs_; }
@@ -147,10 +150,11 @@ class Engine {
   // the particle loop with drift_next); returns its squared displacement
   // since the last rebuild.
   double kick_and_drift(long i, double dt, double h, const RotZ& spin);
-  // Thread tid's copies across threads in forces_body (engine.cpp): before
-  // the pair loop's barrier its exports, after it its imports.
-  void export_particles(int tid);
-  void import_particles(int tid);
+  // Thread tid's copies across threads in forces_body (engine.cpp), through
+  // the owners' export buffer `buffer`: its exports (unless the last
+  // particle loop wrote them), then its imports.
+  void export_particles(int tid, int buffer);
+  void import_particles(int tid, int buffer);
   void ensure_forces();
   void ensure_thread_scratch();  // wall_contacts_ for every thread of the next team
   void ensure_ownership();       // own_ for the next team (serial, before the parallel region)
@@ -158,8 +162,9 @@ class Engine {
   void trim_tail();
   // Serial, after every force evaluation: own_ invalidated if it was not
   // made for the team that ran (team_), else the tail marked as holding the
-  // imports' radius and species, and the cuts rebalanced.
-  void after_forces(long n);
+  // imports' radius and species, the cuts rebalanced, and whether the next
+  // evaluation's exports are written (exports_ready_).
+  void after_forces(long n, bool drift_next);
   // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
   void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
   void advance(bool store_pair_results, bool drift_next);
@@ -207,6 +212,14 @@ class Engine {
   // The imports' tail (grow_tail) holds their radius and species for own_
   // as it is: the threads copy only x, v, w into it.
   bool tail_static_ = false;
+  // The owners' export buffer (ThreadOwnership::Work::ex) the next force
+  // evaluation's imports read, and whether the last particle loop has
+  // already written it (with drift_next, own_ unchanged since): then that
+  // evaluation needs no export and no barrier. Cleared by after_forces,
+  // rebuild and ensure_ownership's build, which change the particles or the
+  // exports.
+  int export_buffer_ = 0;
+  bool exports_ready_ = false;
 
 };
 

@@ -41,7 +41,7 @@ void ThreadOwnership::build(const PairList& pl, long n, int tn) {
 
 void ThreadOwnership::Work::clear() {
   for (auto* v : {&imported, &import_thread, &import_slot, &exported, &own_a, &own_b, &q, &a, &b}) v->clear();
-  for (auto* v : {&ex, &ev, &ew, &history, &force, &nxf}) v->clear();
+  for (auto* v : {&ex[0], &ev[0], &ew[0], &ex[1], &ev[1], &ew[1], &history, &force, &nxf}) v->clear();
   image.clear();
   overlap.clear();
   import_base = 0;
@@ -121,9 +121,11 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     Work& f = work[k];
     std::sort(f.exported.begin(), f.exported.end());
     f.exported.erase(std::unique(f.exported.begin(), f.exported.end()), f.exported.end());
-    f.ex.resize(f.exported.size());
-    f.ev.resize(f.exported.size());
-    f.ew.resize(f.exported.size());
+    for (int k2 = 0; k2 < 2; ++k2) {
+      f.ex[k2].resize(f.exported.size());
+      f.ev[k2].resize(f.exported.size());
+      f.ew[k2].resize(f.exported.size());
+    }
   }
   for (int k = 0; k < tn; ++k) {
     Work& f = work[k];
@@ -210,8 +212,9 @@ std::size_t ThreadOwnership::bytes() const {
           f.own_a.capacity() + f.own_b.capacity() + f.q.capacity() + f.a.capacity() + f.b.capacity()) *
              sizeof(std::int32_t) +
          f.image.capacity() +
-         (f.ex.capacity() + f.ev.capacity() + f.ew.capacity() + f.history.capacity() + f.force.capacity() +
-          f.nxf.capacity()) * sizeof(Vec3) +
+         (f.ex[0].capacity() + f.ev[0].capacity() + f.ew[0].capacity() + f.ex[1].capacity() + f.ev[1].capacity() +
+          f.ew[1].capacity() + f.history.capacity() + f.force.capacity() + f.nxf.capacity()) *
+             sizeof(Vec3) +
          f.overlap.capacity() * sizeof(double);
   return b + (samples_.capacity() + busy.capacity()) * sizeof(double);
 }

@@ -44,6 +44,7 @@
 // cores between the scatter and the integration (docs/performance-history.md, "Two
 // threads"); the foreign pairs are ~2 % of the list in a sorted bed
 // (~1 000 of 56 000 on the hard anchor).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -64,10 +65,13 @@ struct ThreadOwnership {
     // tail; each one's owner and slot in that owner's export buffer.
     std::vector<std::int32_t> imported, import_thread, import_slot;
     long import_base = 0;
-    // Its particles that other threads import, and the buffer it copies
-    // their x, v, w into at the start of each force evaluation.
+    // Its particles that other threads import (ascending), and the buffers
+    // their x, v, w are copied into for the importers: two, which force
+    // evaluations alternate between, so that the particle loop of one
+    // evaluation can write the next one's exports into the buffer that the
+    // current one's imports do not read (Engine::forces_body).
     std::vector<std::int32_t> exported;
-    std::vector<Vec3> ex, ev, ew;
+    std::array<std::vector<Vec3>, 2> ex, ev, ew;
     // Its own pairs' a and b with imported particles renumbered into the
     // tail (pair pair_cut[t] + k at k), filled by the thread itself
     // (prepare, from Engine::forces_body) once per build: own_filled.

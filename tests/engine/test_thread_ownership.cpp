@@ -173,7 +173,7 @@ TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
       std::sort(wanted[t].begin(), wanted[t].end());
       wanted[t].erase(std::unique(wanted[t].begin(), wanted[t].end()), wanted[t].end());
       EXPECT_EQ(own.work[t].exported, wanted[t]) << tn << " threads, thread " << t;
-      EXPECT_EQ(own.work[t].ex.size(), wanted[t].size());
+      for (int buffer = 0; buffer < 2; ++buffer) EXPECT_EQ(own.work[t].ex[buffer].size(), wanted[t].size());
     }
   }
 }
