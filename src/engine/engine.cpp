@@ -209,28 +209,26 @@ void Engine::advance(bool store, bool drift_next) {
   // Every thread of the team writes its own (forces_body).
   if (drift_next) std::fill(drift_max_d2_.begin(), drift_max_d2_.end(), 0.0);
   grow_tail();
-  {
-    if (drifted) {
-      if (!(max_d2 > half_skin2 || need_rebuild_)) {
+  if (drifted) {
+    if (!(max_d2 > half_skin2 || need_rebuild_)) {
 #pragma omp parallel
-        forces_body(dt, dt, h, store, drift_next);
-      }
-    } else {
-      // One parallel region per step unless the list must be rebuilt: drift,
-      // then (all threads see the reduced displacement after the loop's
-      // barrier) either the forces right away or, outside the region, rebuild
-      // + forces.
+      forces_body(dt, dt, h, store, drift_next);
+    }
+  } else {
+    // One parallel region per step unless the list must be rebuilt: drift,
+    // then (all threads see the reduced displacement after the loop's
+    // barrier) either the forces right away or, outside the region, rebuild
+    // + forces.
 #pragma omp parallel
-      {
+    {
 #pragma omp for schedule(static) reduction(max : max_d2)
-        for (long i = 0; i < n; ++i) {
-          const double d2 = kick_and_drift(i, dt, h, spin);
-          if (d2 > max_d2) max_d2 = d2;
-        }
-#pragma omp master
-        c1 = omp_get_wtime();
-        if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store, drift_next);
+      for (long i = 0; i < n; ++i) {
+        const double d2 = kick_and_drift(i, dt, h, spin);
+        if (d2 > max_d2) max_d2 = d2;
       }
+#pragma omp master
+      c1 = omp_get_wtime();
+      if (!(max_d2 > half_skin2 || need_rebuild_)) forces_body(dt, dt, h, store, drift_next);
     }
   }
   phase_.drift += c1 - c0;
@@ -1055,7 +1053,6 @@ void Engine::restore(const DataBundle& b) {
     throw std::runtime_error("engine state: inconsistent pair arrays");
   pairs_ = std::move(pl);
   own_.invalidate();
-  exports_ready_ = false;
   disk_torque_ = b.doubles("engine/disk_torque");
   for (int wi = 0; wi < kMaxWalls; ++wi) wall_force_[wi] = get_vec3(b, "engine/wall_force_" + std::to_string(wi));
   for (int wi = 0; wi < walls_.count(); ++wi)

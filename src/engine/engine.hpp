@@ -93,10 +93,7 @@ class Engine {
   void set_damping(double d) { cfg_.damping = d; }
   // Changes to particles (e.g. gluing) must be followed by invalidate().
   Particles& particles_mut() { return p_; }
-  void invalidate() {
-    need_rebuild_ = true;
-    exports_ready_ = false;
-  }
+  void invalidate() { need_rebuild_ = true; }
 
   const Particles& particles() const { return p_; }
   const PairList& pairs() const { return pairs_; }

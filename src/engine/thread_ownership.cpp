@@ -121,10 +121,10 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     Work& f = work[k];
     std::sort(f.exported.begin(), f.exported.end());
     f.exported.erase(std::unique(f.exported.begin(), f.exported.end()), f.exported.end());
-    for (int k2 = 0; k2 < 2; ++k2) {
-      f.ex[k2].resize(f.exported.size());
-      f.ev[k2].resize(f.exported.size());
-      f.ew[k2].resize(f.exported.size());
+    for (int buffer = 0; buffer < 2; ++buffer) {
+      f.ex[buffer].resize(f.exported.size());
+      f.ev[buffer].resize(f.exported.size());
+      f.ew[buffer].resize(f.exported.size());
     }
   }
   for (int k = 0; k < tn; ++k) {
