@@ -16,8 +16,9 @@
 // The bed is synthetic, so that it is built in well under a second and is
 // the same on every machine: a face-centred cubic packing of spheres of
 // radius 1.5 mm +- 1 %, nearest neighbours 0.3 % closer than a diameter,
-// positions jittered by +- 0.05 % of a diameter, in the engine's Morton order
-// (engine/locality_order.hpp); random velocities (+-1 mm/s) and spins
+// positions jittered by +- 0.05 % of a diameter, in the engine's order (in
+// slabs up to ~70 000 particles, along a Morton curve above:
+// engine/locality_order.hpp); random velocities (+-1 mm/s) and spins
 // (+-1 rad/s). Its list holds the nearest neighbours: 6 per particle inside
 // the bed, 5.4-5.9 with its surface (half-list; a settled shear-cell bed
 // holds 4.4), ~3/4 of them touching (as there). Material B of SPEC §1 (E 5
@@ -124,6 +125,7 @@ Bed make_bed(int L) {
   // The binned items of the neighbour search (Engine::rebuild: no images,
   // every particle free).
   bed.grid = CellGrid::around(bed.x, bed.cut);
+  bed.grid.axes = bed.grid.axes_by_length();  // as Engine::rebuild
   bed.grid.bin(bed.x, bed.start, bed.items);
   bed.binned.resize(bed.items.size());
   for (std::size_t s = 0; s < bed.items.size(); ++s) {

@@ -2,6 +2,7 @@
 // Uniform cell grid over a bounding box, used for the Verlet-list build and
 // for sorting particles by cell (memory locality).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -15,6 +16,9 @@ struct CellGrid {
   Vec3 lo;
   double size = 1;
   int nx = 1, ny = 1, nz = 1;
+  // The axes (0: x, 1: y, 2: z) from the slowest to the fastest in the cells'
+  // linear order (index, bin, stencil_runs): by default z, y, x.
+  std::array<int, 3> axes{2, 1, 0};
 
   static CellGrid around(const std::vector<Vec3>& pts, double cell_size) {
     static const std::vector<Vec3> none;
@@ -46,26 +50,46 @@ struct CellGrid {
   int cx(double v) const { return std::clamp(static_cast<int>((v - lo.x) / size), 0, nx - 1); }
   int cy(double v) const { return std::clamp(static_cast<int>((v - lo.y) / size), 0, ny - 1); }
   int cz(double v) const { return std::clamp(static_cast<int>((v - lo.z) / size), 0, nz - 1); }
-  std::int32_t index(const Vec3& p) const { return (cz(p.z) * ny + cy(p.y)) * nx + cx(p.x); }
+  std::array<int, 3> cells() const { return {nx, ny, nz}; }
+  // The cell (c[0], c[1], c[2]) = (x, y, z) in the linear order.
+  std::int32_t linear(const std::array<int, 3>& c) const {
+    const std::array<int, 3> n = cells();
+    return (c[axes[0]] * n[axes[1]] + c[axes[1]]) * n[axes[2]] + c[axes[2]];
+  }
+  std::int32_t index(const Vec3& p) const { return linear({cx(p.x), cy(p.y), cz(p.z)}); }
   std::int32_t count() const { return nx * ny * nz; }
+
+  // The axes from the most cells to the fewest (ties keep x before y before
+  // z): as `axes`, the cells in slabs across the longest axis, the shortest
+  // fastest (engine/locality_order.hpp says why).
+  std::array<int, 3> axes_by_length() const {
+    const std::array<int, 3> n = cells();
+    std::array<int, 3> ax{0, 1, 2};
+    std::stable_sort(ax.begin(), ax.end(), [&](int u, int w) { return n[u] > n[w]; });
+    return ax;
+  }
 
   // The binned items (start: bin's counting-sort offsets) of the 3x3x3 cells
   // around cell (x, y, z), as runs [runs[2k], runs[2k + 1]), k < the count
-  // returned: the cells x-1, x, x+1 of a row are consecutive, so each of the
-  // (up to) 9 rows is one run, in the order of the cells and of their items.
-  // *n_items: the runs' total length.
+  // returned: the cells c-1, c, c+1 along the fastest axis are consecutive,
+  // so each of the (up to) 9 rows along it is one run, in the order of the
+  // cells and of their items. *n_items: the runs' total length.
   int stencil_runs(const std::int32_t* start, int x, int y, int z, int runs[18], int* n_items) const {
-    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, nx - 1);
+    const std::array<int, 3> n = cells();
+    const int s = axes[0], m = axes[1], f = axes[2];
+    std::array<int, 3> c{x, y, z};
+    const int f0 = std::max(c[f] - 1, 0), f1 = std::min(c[f] + 1, n[f] - 1);
+    const int cs = c[s], cm = c[m];
     int n_runs = 0, total = 0;
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int zz = z + dz;
-      if (zz < 0 || zz >= nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int yy = y + dy;
-        if (yy < 0 || yy >= ny) continue;
-        const int row = (zz * ny + yy) * nx;
-        runs[2 * n_runs] = start[row + x0];
-        runs[2 * n_runs + 1] = start[row + x1 + 1];
+    for (int ds = -1; ds <= 1; ++ds) {
+      const int ss = cs + ds;
+      if (ss < 0 || ss >= n[s]) continue;
+      for (int dm = -1; dm <= 1; ++dm) {
+        const int mm = cm + dm;
+        if (mm < 0 || mm >= n[m]) continue;
+        const int row = (ss * n[m] + mm) * n[f];
+        runs[2 * n_runs] = start[row + f0];
+        runs[2 * n_runs + 1] = start[row + f1 + 1];
         total += runs[2 * n_runs + 1] - runs[2 * n_runs];
         ++n_runs;
       }

@@ -381,7 +381,15 @@ void Engine::rebuild() {
       }
     }
   }
-  const CellGrid g = CellGrid::around(p_.x, s.img_x, cut_cell);
+  // The cells in slabs across the grid's longest axis, as the particles are
+  // (engine/locality_order.hpp): the items binned in that order lie in
+  // memory about as the particles do, and each particle's stencil reads
+  // runs of them near those of the particles before it. In x-fastest order
+  // the stencil's rows of one slab were ~800 short runs spread over the
+  // binned arrays, and the search cost 30 % more per particle at 199 679
+  // particles than at 2 172 (docs/performance.md, "Slabs").
+  CellGrid g = CellGrid::around(p_.x, s.img_x, cut_cell);
+  g.axes = g.axes_by_length();
   g.bin(p_.x, s.img_x, s.start, s.items, s.cell, s.fill);
 
   // 5. Candidate pairs, per particle in index order; per-thread buffers over

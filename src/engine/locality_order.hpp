@@ -1,16 +1,28 @@
 #pragma once
-// The order particles are re-sorted into for memory locality: cells of a
-// grid visited along a Morton (Z-order) curve, particles of one cell in their
-// current order.
+// The order particles are re-sorted into for memory locality: the cells of
+// a grid visited in slabs, or along a Morton (Z-order) curve where the slabs
+// would be too big; particles of one cell in their current order.
+//
+// Slabs: the cells sorted by their coordinate along the grid's longest axis
+// (the one with the most cells), then along the middle one, the shortest
+// axis fastest. A particle's neighbours then lie in its own slab or in the
+// two next to it, so a pair's particles are at most about two slabs apart
+// in index, and the pair loop, which runs over the particles in index order,
+// reads each slab's partners in a stream that moves along with it. In the
+// 199 679-particle scaling bed (a 30-degree wedge of R_o = 707 mm, ~7 cells
+// deep, ~850 particles per slab) that made the pair loop 9-18 % faster than
+// along the Morton curve, whose block boundaries put 7 % of the pairs more
+// than 1 024 indices apart (docs/performance.md, "Slabs").
 //
 // Why not the grid's own linear order (x fastest, then y, then z): in a wide,
 // shallow bed, particles one cell apart in z are then a whole horizontal
-// layer apart in memory (~20 000 particles in a 200 000-particle cell), so the
-// pair loop reads the partners' positions, velocities and spins far from
-// where it is. In the 90 000-particle scaling bed 38 % of the pairs joined
-// particles more than 2048 indices apart in that order, 4.5 % along the
-// Morton curve (docs/performance-history.md).
+// layer apart in memory (~20 000 particles in a 200 000-particle cell). In
+// the 90 000-particle scaling bed 38 % of the pairs joined particles more
+// than 2048 indices apart in that order, 4.5 % along the Morton curve
+// (docs/performance-history.md). The slabs' order is that order with the
+// axes ranked by their length, so that the shortest runs fastest.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -40,13 +52,35 @@ inline std::uint64_t morton_code(int cx, int cy, int cz) {
   return spread_bits_3(c(cx)) | spread_bits_3(c(cy)) << 1 | spread_bits_3(c(cz)) << 2;
 }
 
-// order[k] = the index (into pts) of the particle that goes to position k.
+// Slabs are used while one holds, on average, at most this many particles.
+// Why a limit: a pair's particles are up to about two slabs apart, and the
+// particles' data between them (~130 B each) should stay in the core's
+// second-level cache while the pair loop streams past; 2 048 particles of
+// data are ~270 KiB, half of a 512 KiB L2 (Zen 3; Zen 5 has 1 MiB). Slabs of
+// ~1 700 particles on average (the same 199 679-particle bed cut across its
+// middle axis) ran the pair loop about as fast as the Morton curve did.
+inline constexpr double kMaxSlabParticles = 2048;
+
+// Whether n particles on grid g are sorted in slabs (else along the Morton curve).
+inline bool sorts_in_slabs(std::size_t n, const CellGrid& g) {
+  return static_cast<double>(n) / g.cells()[g.axes_by_length()[0]] <= kMaxSlabParticles;
+}
+
+// order[k] = the index (into pts) of the particle that goes to position k:
+// in slabs, the cells in g's linear order with its axes ranked by length
+// (CellGrid::axes_by_length).
 // Deterministic: ties (one cell) keep their current relative order.
 inline void locality_order(const std::vector<Vec3>& pts, const CellGrid& g, std::vector<std::int32_t>& order) {
   std::vector<std::pair<std::uint64_t, std::int32_t>> key(pts.size());
+  const bool slabs = sorts_in_slabs(pts.size(), g);
+  CellGrid in_slabs = g;
+  in_slabs.axes = g.axes_by_length();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Vec3& p = pts[i];
-    key[i] = {morton_code(g.cx(p.x), g.cy(p.y), g.cz(p.z)), static_cast<std::int32_t>(i)};
+    const int x = g.cx(p.x), y = g.cy(p.y), z = g.cz(p.z);
+    const std::uint64_t code =
+        slabs ? static_cast<std::uint64_t>(in_slabs.linear({x, y, z})) : morton_code(x, y, z);
+    key[i] = {code, static_cast<std::int32_t>(i)};
   }
   std::sort(key.begin(), key.end());
   order.resize(pts.size());
