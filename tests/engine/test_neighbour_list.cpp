@@ -85,8 +85,8 @@ void check_bed(Particles p, double sector_deg) {
 
 TEST(NeighbourList, AFlatWedgeListsEveryPairWithinTheSkinOnce) {
   // 30 degrees, r from 30 to 90 mm, 10 mm deep (700 spheres: ~23 % by
-  // exclusion volume): ~38 slabs across x of ~20 particles, so the slab
-  // order holds; the inner radius keeps clear of the axis, where a particle
+  // exclusion volume): x from 26 to 90 mm, ~27 slabs of 2.4 mm cells with
+  // ~26 particles each, so the slab order holds; the inner radius keeps clear of the axis, where a particle
   // could meet its own image.
   Particles p = random_bed(700, 1e-3, 0.03, 0.09, 0.01, 30 * kPi / 180, 11);
   const CellGrid g = CellGrid::around(p.x, 2 * 1.05e-3 + 3e-4);
@@ -97,7 +97,7 @@ TEST(NeighbourList, AFlatWedgeListsEveryPairWithinTheSkinOnce) {
 
 TEST(NeighbourList, ATallFullCellListsEveryPairWithinTheSkinOnce) {
   // No wedge; z the longest axis (30 mm across, 60 mm tall; 1 200 spheres:
-  // ~17 % by exclusion volume).
+  // ~15 % by exclusion volume).
   Particles p = random_bed(1200, 1e-3, 0.0, 0.015, 0.06, 2 * kPi, 12);
   const CellGrid g = CellGrid::around(p.x, 2 * 1.05e-3 + 3e-4);
   ASSERT_EQ(g.axes_by_length()[0], 2);
