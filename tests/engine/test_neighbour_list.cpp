@@ -19,6 +19,8 @@
 namespace shz {
 namespace {
 
+// Like test::random_gas (engine_fixtures.hpp), but at rest, in an annulus
+// (an inner radius, to keep clear of the wedge's axis) and packed closer.
 // Non-overlapping spheres of radius R +- 5 % (centres at least 2.12 R apart,
 // so that many gaps fall below the skin) at radii [r0, r1) and heights
 // (R, zmax) of a sector, placed one by one at random: keep the volume
