@@ -68,7 +68,8 @@ shz_layer(engine DEPS shz_geometry)
 shz_layer(setup DEPS shz_engine)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
-shz_layer(cli DEPS shz_io CLI11::CLI11)
+find_package(ZLIB REQUIRED)  # the study archive gzips the fields (src/cli/study_archive.cpp)
+shz_layer(cli DEPS shz_io CLI11::CLI11 ZLIB::ZLIB)
 # The source's commit, for --version, bench beds and run results
 # (src/io/source_version.hpp); refreshed at every build.
 add_custom_target(shz_source_version

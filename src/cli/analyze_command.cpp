@@ -69,6 +69,22 @@ int run_analyze(const AnalyzeOptions& o) {
   // state when the run finished, i.e. keep the run's own segregation entry.
   nlohmann::json patch = write_analysis_outputs(dir, cg, ctx, last.particles);
   patch.erase("segregation");
+  // The blocks need every sample of the window, which only the run had; their
+  // errors belong to the run's own settings, so they go rather than mislead.
+  nlohmann::json stale = io::read_json(dir.path("results.json"));
+  if (stale.contains("blocks")) {
+    stale.erase("blocks");
+    if (stale.contains("shear_band") && stale["shear_band"].is_object()) {
+      stale["shear_band"].erase("W_block_err");
+      stale["shear_band"].erase("R_c_block_err");
+    }
+    if (stale.contains("friction") && stale["friction"].is_object()) stale["friction"].erase("mu_block_err");
+    io::write_json_atomic(dir.path("results.json"), stale);
+    std::cout << "analyze: the run's block errors (results.json 'blocks', blocks.csv) are dropped: they need every "
+                 "sample of the window, and the run stored only some\n";
+    std::filesystem::remove(dir.path("blocks.csv"));
+    std::filesystem::remove(dir.path("block_profiles.csv"));
+  }
   io::merge_into_results(dir.path("results.json"), patch);
   std::cout << "analyze: " << used << " samples; fields.csv, fields.h5, profile.csv and results.json updated in "
             << o.dir << "\n";

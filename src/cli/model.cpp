@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "contact/restitution_theory.hpp"
+#include "io/config_loader.hpp"
 #include "setup/materials.hpp"
 
 namespace shz::cli {
@@ -39,6 +40,20 @@ Model build_model(const SimConfig& c) {
     }
   }
   return m;
+}
+
+std::string model_fingerprint(const SimConfig& c) {
+  const Model m = build_model(c);
+  SimConfig k = c;
+  k.species = m.species;
+  k.sample.material_case = MaterialCase::Real;
+  if (m.counts.A == 0) k.species[0].material = Material{};
+  if (m.counts.B == 0) k.species[1].material = Material{};
+  const SimConfig d = io::default_sim_config();
+  k.run.threads = d.run.threads;
+  k.checkpoint = d.checkpoint;
+  k.source.clear();
+  return io::config_hash(k) + ":" + std::to_string(m.counts.A) + ":" + std::to_string(m.counts.B);
 }
 
 Engine make_engine(const Model& m, Particles p) {

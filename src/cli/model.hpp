@@ -1,6 +1,7 @@
 #pragma once
 // Everything a run derives from its configuration before any particle exists:
 // species after the material case, counts, the cell, pair parameters, time step.
+#include <string>
 #include <vector>
 
 #include "contact/pair_params.hpp"
@@ -34,6 +35,13 @@ struct Model {
 
 // Throws std::invalid_argument with a one-line reason for impossible input.
 Model build_model(const SimConfig& c);
+
+// Two configs with the same fingerprint are the same model and give the same
+// run bit for bit: the material case is folded into the species, the
+// material of a species with no particles is left out, and keys that do not
+// change the trajectory (threads, checkpoints) are ignored. E.g. X = 0 of
+// `real`, `E_soft_mu_real` and `E_real_mu_soft` (all species A) share one.
+std::string model_fingerprint(const SimConfig& c);
 
 // The engine for the model's cell, wedge, pair table and time step, holding
 // `p` (none: to restore a saved state into).

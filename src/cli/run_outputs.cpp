@@ -54,43 +54,84 @@ void RunOutputs::begin_shear(double filling_height) {
   ctx_.split_radius = m_.config.cell.split_radius;
   ctx_.outer_radius = m_.config.cell.outer_radius;
   ctx_.inner_radius = m_.cell.inner_radius;
-  cg_ = std::make_unique<CoarseGrainer>(m_.config.analysis, analysis_grid(m_.config.analysis, ctx_, m_.cell.wedge.angle));
+  const AnalysisParams& a = m_.config.analysis;
+  const CgGrid grid = analysis_grid(a, ctx_, m_.cell.wedge.angle);
+  cg_ = std::make_unique<CoarseGrainer>(a, grid);
+  const int nb = resolved_blocks(a);
+  if (nb > 1) {
+    const WindowPlan blocks{a.lambda_window_begin, a.lambda_window_end - a.lambda_window_begin, a.samples,
+                            a.samples / nb, nb};
+    blocks_ = std::make_unique<WindowSeries>(blocks, a, grid, band_geometry(ctx_), true);
+  }
+  if (a.evolution_interval > 0) {
+    const WindowPlan evo{0.0, a.evolution_interval, a.evolution_samples, a.evolution_samples, -1};
+    evolution_ = std::make_unique<WindowSeries>(evo, a, grid, band_geometry(ctx_), false);
+  }
 }
 
 // Samples are due at fixed lambdas (analysis/sample_schedule.hpp); the first
 // step at or after each one takes it.
 long RunOutputs::steps_to_next_sample(long shear_step) const {
   constexpr long kNever = 1L << 40;
-  if (!cg_ || cg_->samples() >= m_.config.analysis.samples) return kNever;
-  const double lam = sample_lambda(m_.config.analysis, cg_->samples());
-  const long target = static_cast<long>(std::ceil(lam / (std::abs(m_.omega) * m_.dt)));
-  return std::max(1L, target - shear_step);
+  long next = kNever;
+  auto at = [&](double lam) {
+    if (!std::isfinite(lam)) return;
+    const long target = static_cast<long>(std::ceil(lam / (std::abs(m_.omega) * m_.dt)));
+    next = std::min(next, std::max(1L, target - shear_step));
+  };
+  if (cg_ && cg_->samples() < m_.config.analysis.samples) at(sample_lambda(m_.config.analysis, cg_->samples()));
+  if (blocks_) at(blocks_->next_lambda());
+  if (evolution_) at(evolution_->next_lambda());
+  return next;
 }
 
 void RunOutputs::maybe_sample(const Engine& e, long, double lambda) {
-  if (!cg_ || !sample_due(m_.config.analysis, cg_->samples(), lambda)) return;
+  if (!cg_) return;
+  const bool main = sample_due(m_.config.analysis, cg_->samples(), lambda);
+  const bool block = blocks_ && blocks_->due(lambda);
+  const bool evo = evolution_ && evolution_->due(lambda);
+  if (!main && !block && !evo) return;
   const Snapshot snap = make_snapshot(e, lambda);
-  const long k = m_.config.output.sample_snapshot_every;
-  if (k > 0 && cg_->samples() % k == 0) {
-    char name[64];
-    std::snprintf(name, sizeof name, "samples/sample_%06ld.h5", cg_->samples());
-    dir_.ensure_subdir("samples");
-    io::write_bundle_h5(dir_.path(name), snapshot_to_bundle(snap));
+  if (main) {
+    const long k = m_.config.output.sample_snapshot_every;
+    if (k > 0 && cg_->samples() % k == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "samples/sample_%06ld.h5", cg_->samples());
+      dir_.ensure_subdir("samples");
+      io::write_bundle_h5(dir_.path(name), snapshot_to_bundle(snap));
+    }
+    cg_->accumulate(snap);
   }
-  cg_->accumulate(snap);
+  if (block) blocks_->accumulate(snap);
+  if (evo && evolution_->accumulate(snap)) write_evolution();
+}
+
+// Rewritten whole after every window, so the file always holds exactly the
+// windows of the state (a resumed run rewrites it from its checkpoint).
+void RunOutputs::write_evolution() const {
+  io::write_file_atomic(dir_.path("evolution.csv"), window_rows_csv(evolution_->windows()));
 }
 
 void RunOutputs::merge_results(const nlohmann::json& patch) { io::merge_into_results(dir_.path("results.json"), patch); }
 
 void RunOutputs::finish(const Engine& e, double lambda, nlohmann::json results) {
   if (pvd_->entries().empty() || pvd_->entries().back().timestep != e.time()) snapshot(e, lambda);
-  if (cg_) results.update(write_analysis_outputs(dir_, *cg_, ctx_, particle_sample(e)));
+  if (cg_) {
+    results.update(write_analysis_outputs(dir_, *cg_, ctx_, particle_sample(e),
+                                          blocks_ ? blocks_->windows() : std::vector<WindowSummary>{}));
+    results["analysis"]["blocks"] = blocks_ ? blocks_->windows().size() : 0;
+    results["analysis"]["evolution_interval"] = m_.config.analysis.evolution_interval;
+    results["analysis"]["evolution_windows"] = evolution_ ? evolution_->windows().size() : 0;
+  }
+  if (evolution_) write_evolution();
   merge_results(results);
 }
 
 void RunOutputs::save(DataBundle& b) const {
   if (!cg_) return;
   b.insert_prefixed("cg", cg_->to_bundle());
+  if (blocks_) b.insert_prefixed("cg_blocks", blocks_->to_bundle());
+  if (evolution_) b.insert_prefixed("cg_evolution", evolution_->to_bundle());
   b.f64["outputs/context"] = {ctx_.omega, ctx_.filling_height, ctx_.split_radius, ctx_.outer_radius, ctx_.inner_radius};
 }
 
@@ -98,6 +139,13 @@ void RunOutputs::restore(const DataBundle& b) {
   const DataBundle cg = b.extract_prefixed("cg");
   if (cg.empty()) return;
   cg_ = std::make_unique<CoarseGrainer>(CoarseGrainer::from_bundle(cg));
+  const DataBundle blocks = b.extract_prefixed("cg_blocks");
+  if (!blocks.empty()) blocks_ = std::make_unique<WindowSeries>(WindowSeries::from_bundle(blocks));
+  const DataBundle evo = b.extract_prefixed("cg_evolution");
+  if (!evo.empty()) {
+    evolution_ = std::make_unique<WindowSeries>(WindowSeries::from_bundle(evo));
+    write_evolution();
+  }
   const auto& c = b.doubles("outputs/context");
   if (c.size() < 5) throw std::runtime_error("checkpoint: analysis context incomplete");
   ctx_ = {c[0], c[1], c[2], c[3], c[4]};

@@ -1,11 +1,13 @@
 #pragma once
 // Everything a run writes while it runs: timeseries.csv, VTU snapshots with
-// their .pvd, the coarse-graining samples, results.json.
+// their .pvd, the coarse-graining samples (the main window, its blocks and
+// the lambda-resolved evolution.csv), results.json.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "analysis/coarse_grainer.hpp"
+#include "analysis/window_series.hpp"
 #include "cli/analysis_outputs.hpp"
 #include "cli/model.hpp"
 #include "core/data_bundle.hpp"
@@ -41,7 +43,11 @@ class RunOutputs {
   const io::RunDirectory& dir_;
   std::unique_ptr<io::CsvWriter> ts_;
   std::unique_ptr<io::PvdCollection> pvd_;
+  void write_evolution() const;
+
   std::unique_ptr<CoarseGrainer> cg_;
+  std::unique_ptr<WindowSeries> blocks_;     // the main window's blocks (error bars)
+  std::unique_ptr<WindowSeries> evolution_;  // windows from the start of shearing (steady state)
   AnalysisContext ctx_;
 };
 

@@ -39,7 +39,8 @@ namespace {
 
 const std::vector<std::string>& top_keys() {
   static const std::vector<std::string> k = {"description", "base", "out", "X", "cases", "seeds",
-                                             "set", "jobs", "threads", "sweep", "slurm"};
+                                             "seeds_by_case", "reuse_identical", "archive", "set", "jobs",
+                                             "threads", "sweep", "slurm"};
   return k;
 }
 const std::vector<std::string>& slurm_keys() {
@@ -218,7 +219,7 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
   s.name = fs::path(path).stem().string();
   const fs::path dir = fs::path(s.file).parent_path();
 
-  const bool seeds_given = root.contains("seeds");
+  const bool seeds_given = root.contains("seeds") || root.contains("seeds_by_case");
   if (const auto* n = root.get("description")) s.description = r.string(*n, "description");
   if (const auto* n = root.get("base")) {
     s.base = r.string(*n, "base");
@@ -274,14 +275,41 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
   } else {
     s.cases = {"real"};
   }
-  if (const auto* n = root.get("seeds")) {
-    const auto& a = r.array(*n, "seeds");
+  auto seed_list = [&](const toml::node& n, const std::string& key) {
+    std::vector<long> out;
+    const auto& a = r.array(n, key);
     for (std::size_t i = 0; i < a.size(); ++i) {
-      const long v = r.integer(*a.get(i), "seeds[" + std::to_string(i) + "]", 0);
-      if (std::find(s.seeds.begin(), s.seeds.end(), v) != s.seeds.end())
-        r.fail(*a.get(i), "seeds[" + std::to_string(i) + "]", std::to_string(v) + " is listed twice");
-      s.seeds.push_back(v);
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      const long v = r.integer(*a.get(i), k, 0);
+      if (std::find(out.begin(), out.end(), v) != out.end()) r.fail(*a.get(i), k, std::to_string(v) + " is listed twice");
+      out.push_back(v);
     }
+    return out;
+  };
+  if (const auto* n = root.get("seeds")) s.seeds = seed_list(*n, "seeds");
+  if (const auto* n = root.get("seeds_by_case")) {
+    const auto* t = n->as_table();
+    if (!t) r.fail(*n, "seeds_by_case", Reader::shown(*n) + " must be a table [seeds_by_case]");
+    for (auto&& [k, v] : *t) {
+      const std::string c(k.str());
+      const std::string key = "seeds_by_case." + c;
+      if (std::find(s.cases.begin(), s.cases.end(), c) == s.cases.end())
+        r.fail(v, key, io::text::quoted(c) + " is not one of the study's cases");
+      s.seeds_by_case[c] = seed_list(v, key);
+    }
+  }
+  if (const auto* n = root.get("reuse_identical")) {
+    const auto* b = n->as_boolean();
+    if (!b) r.fail(*n, "reuse_identical", Reader::shown(*n) + " must be true or false");
+    s.reuse_identical = b->get();
+  }
+  if (const auto* n = root.get("archive")) {
+    const std::string a = r.string(*n, "archive");
+    if (a.empty()) r.fail(*n, "archive", "must not be empty");
+    const fs::path p = fs::path(a).is_absolute() ? fs::path(a) : dir / a;
+    s.archive = fs::absolute(p).lexically_normal().string();
+    while (s.archive.size() > 1 && s.archive.back() == '/') s.archive.pop_back();
+    if (s.archive == s.out) r.fail(*n, "archive", "must not be the study directory itself");
   }
   if (const auto* n = root.get("set")) {
     const auto& a = r.array(*n, "set", false);
@@ -320,15 +348,20 @@ std::vector<StudyCase> enumerate_cases(const StudySpec& s) {
       }
     combos = std::move(next);
   }
-  std::vector<std::optional<long>> seeds;
-  if (s.seeds.empty()) seeds.push_back(std::nullopt);
-  for (long v : s.seeds) seeds.push_back(v);
+  auto seeds_of = [&](const std::string& mc) {
+    std::vector<std::optional<long>> seeds;
+    const auto it = s.seeds_by_case.find(mc);
+    const std::vector<long>& list = it != s.seeds_by_case.end() ? it->second : s.seeds;
+    if (list.empty()) seeds.push_back(std::nullopt);
+    for (long v : list) seeds.push_back(v);
+    return seeds;
+  };
 
   std::vector<StudyCase> out;
   std::set<std::string> names;
   for (const auto& mc : s.cases)
     for (double x : s.X)
-      for (const auto& seed : seeds)
+      for (const auto& seed : seeds_of(mc))
         for (const auto& combo : combos) {
           StudyCase c;
           c.index = static_cast<int>(out.size());
@@ -351,6 +384,21 @@ std::vector<StudyCase> enumerate_cases(const StudySpec& s) {
                               "' (X values too close for 6 significant digits?)");
           out.push_back(std::move(c));
         }
+  if (s.reuse_identical) {
+    // The first case of each model runs; later ones read its results. A case
+    // whose config does not load keeps its own run (plan_case reports it).
+    std::map<std::string, int> first;
+    for (StudyCase& c : out) {
+      std::string fp;
+      try {
+        fp = model_fingerprint(io::load_config_file(s.base_path, c.overrides));
+      } catch (const std::exception&) {
+        continue;
+      }
+      const auto [it, fresh] = first.emplace(fp, c.index);
+      if (!fresh) c.same_as = it->second;
+    }
+  }
   return out;
 }
 
@@ -523,16 +571,26 @@ int list_cases(const study::StudySpec& s, const std::vector<study::StudyCase>& c
   double total = 0;
   int finished = 0;
   for (const auto& c : cases) {
+    if (c.same_as >= 0) {
+      const auto& src = cases[static_cast<std::size_t>(c.same_as)];
+      std::printf("%5d  %-32s  %-14s  %6s  %12s  same model as %d (%s)\n", c.index, c.name.c_str(),
+                  c.material_case.c_str(), io::text::format_double(c.X).c_str(), "-", src.index, src.name.c_str());
+      continue;
+    }
     const double cost = study::case_cost(s, c);
     total += cost;
-    const study::CaseState st = study::case_state(study::case_dir(s, c));
+    const std::string dir = study::result_dir(s, cases, c);
+    const study::CaseState st = study::case_state(dir);
     finished += st == study::CaseState::Finished;
-    std::printf("%5d  %-32s  %-14s  %6s  %12.3g  %s\n", c.index, c.name.c_str(), c.material_case.c_str(),
-                io::text::format_double(c.X).c_str(), cost, study::state_name(st));
+    const bool archived = dir != study::case_dir(s, c);
+    std::printf("%5d  %-32s  %-14s  %6s  %12.3g  %s%s\n", c.index, c.name.c_str(), c.material_case.c_str(),
+                io::text::format_double(c.X).c_str(), cost, study::state_name(st), archived ? " (archive)" : "");
   }
-  std::printf("%d/%zu finished; cost: %.3g particle-steps in all (settling estimated as by `shearzone info`);\n"
+  std::size_t shared = 0;
+  for (const auto& c : cases) shared += c.same_as >= 0;
+  std::printf("%d/%zu finished (%zu share another case's run); cost: %.3g particle-steps in all (settling estimated as by `shearzone info`);\n"
               "divide by the particle-steps/s of `shearzone info` for a wall-time estimate\n",
-              finished, cases.size(), total);
+              finished, cases.size() - shared, shared, total);
   return 0;
 }
 }  // namespace

@@ -4,6 +4,7 @@
 // as a Slurm job array (--slurm, --case-index K) and aggregated (--collect).
 // The study file, the case order and the outputs are described in
 // docs/study.md ("Studies"); the cluster workflow in docs/cluster.md.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,15 @@ struct StudySpec {
   std::vector<double> X;
   std::vector<std::string> cases;
   std::vector<long> seeds;    // empty: the base config's sample.seed
+  // [seeds_by_case]: a material case's own seed list, replacing `seeds` for it.
+  std::map<std::string, std::vector<long>> seeds_by_case;
+  // Run a case whose model is identical to an earlier case's (model_fingerprint)
+  // once: the later one reads the earlier one's results (StudyCase::same_as).
+  bool reuse_identical = true;
+  // Where each finished case's small outputs are copied (archive_case), and
+  // where --collect finds the cases whose directory is gone; empty: none.
+  // Absolute; relative in the file to the study file.
+  std::string archive;
   std::vector<std::string> sets;    // applied to every case
   std::vector<SweepAxis> sweeps;
   int jobs = 1;               // default of --jobs
@@ -50,8 +60,9 @@ struct StudySpec {
 };
 
 // One run of the study. Cases are enumerated case-major: material case (in
-// the file's order), then X, then seed, then the sweep axes (the last axis
-// fastest): index = ((c * nX + x) * nSeeds + s) * nSweep + k.
+// the file's order), then X, then seed (the case's own list), then the sweep
+// axes (the last axis fastest); with one seed list for every case,
+// index = ((c * nX + x) * nSeeds + s) * nSweep + k.
 struct StudyCase {
   int index = 0;
   std::string name;           // directory name under STUDY_DIR/cases, e.g. "real_X0.5"
@@ -60,6 +71,7 @@ struct StudyCase {
   std::optional<long> seed;   // empty: the base config's
   std::vector<int> sweep;     // value index on each sweep axis
   std::vector<std::string> overrides;  // --set list: study set, sweep values, sample.X/case/seed
+  int same_as = -1;           // index of the earlier case with the same model (reuse_identical), else -1
 };
 
 // Parses and validates the study file. Relative `base` is relative to the
@@ -69,6 +81,16 @@ StudySpec load_study(const std::string& path, const std::string& out_override = 
 
 std::vector<StudyCase> enumerate_cases(const StudySpec& s);
 std::string case_dir(const StudySpec& s, const StudyCase& c);
+// The case's directory in the archive (empty without one).
+std::string archive_dir(const StudySpec& s, const StudyCase& c);
+// Where the case's results are: its own directory when its run finished there,
+// else the archive's copy when that is finished, else its own directory. For a
+// case that shares another's run (same_as), that case's.
+std::string result_dir(const StudySpec& s, const std::vector<StudyCase>& cases, const StudyCase& c);
+// Copies a finished case's small outputs (results, config, profiles, blocks,
+// evolution, segregation, timeseries, log, and the fields reduced to what the
+// figures need, gzipped) into archive_dir; no-op without an archive.
+void archive_case(const StudySpec& s, const StudyCase& c);
 
 // What a case directory holds (from the files alone).
 enum class CaseState {

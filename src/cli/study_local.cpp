@@ -300,12 +300,16 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
   std::vector<double> cost;
   for (const auto& c : cases) {
     plans.push_back(plan_case(s, c, o.restart_stale));
-    cost.push_back(case_cost(s, c));
+    cost.push_back(c.same_as >= 0 ? 0.0 : case_cost(s, c));
   }
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (cases[k].same_as < 0 && plans[k].action == CasePlan::Skip) archive_case(s, cases[k]);
   std::vector<std::size_t> todo;
   std::size_t finished = 0;
+  std::size_t shared = 0;
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    if (plans[k].action == CasePlan::Skip) ++finished;
+    if (cases[k].same_as >= 0) ++shared;  // runs as the case it shares a model with
+    else if (plans[k].action == CasePlan::Skip) ++finished;
     else todo.push_back(k);
   }
   // Longest first: the last cases to finish are then short ones, which keeps
@@ -327,7 +331,9 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
   {
     std::ostringstream os;
     os << "study " << s.name << ": " << n << " cases in " << s.out << ": " << finished << " finished, " << n_resume
-       << " to resume, " << todo.size() - n_resume << " to start; " << jobs << " at once x " << threads
+       << " to resume, " << todo.size() - n_resume << " to start";
+    if (shared) os << ", " << shared << " sharing another case's run";
+    os << "; " << jobs << " at once x " << threads
        << " thread" << (threads > 1 ? "s" : "") << " (" << cpus << " cores)";
     std::fprintf(stderr, "%s\n", os.str().c_str());
     study_log(s, os.str());
@@ -432,6 +438,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
       const std::string dur = io::format_duration(now_s() - ch.t_start);
       const bool done = code == 0 && case_state(case_dir(s, c)) == CaseState::Finished;
       if (done) {
+        archive_case(s, c);
         ++finished;
         cost_done += cost[ch.k];
         session_done += cost[ch.k] * (1.0 - ch.f0);
@@ -490,6 +497,11 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
                                 std::to_string(cases.size()) + " cases (indices 0 to " +
                                 std::to_string(static_cast<long>(cases.size()) - 1) + ")");
   const StudyCase& c = cases[static_cast<std::size_t>(index)];
+  if (c.same_as >= 0) {
+    std::fprintf(stderr, "study: case %d (%s) has the model of case %d (%s) and shares its run; nothing to do\n",
+                 index, c.name.c_str(), c.same_as, cases[static_cast<std::size_t>(c.same_as)].name.c_str());
+    return kExitOk;
+  }
   if (threads <= 0) {
     if (const char* e = std::getenv("SLURM_CPUS_PER_TASK")) threads = std::max(0, std::atoi(e));
   }
@@ -507,6 +519,7 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   if (const char* j = std::getenv("SLURM_JOB_ID")) job = std::string(" (slurm job ") + j + ")";
   if (p.action == CasePlan::Skip) {
     std::fprintf(stderr, "study: case %d/%zu %s is finished; nothing to do\n", index, cases.size(), c.name.c_str());
+    archive_case(s, c);
     return kExitOk;
   }
   const char* what = p.action == CasePlan::Resume ? "resuming" : "starting";
@@ -522,6 +535,7 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
     rc = run_simulation(cfg, req);
   }
   study_log(s, "case " + std::to_string(index) + " " + c.name + " exit " + std::to_string(rc) + job);
+  if (rc == kExitOk) archive_case(s, c);
   if (lock >= 0) ::close(lock);
   return rc;
 }

@@ -186,6 +186,10 @@ std::vector<Field> build() {
   f.push_back(integer("analysis.samples", SHZ_MEMBER(analysis.samples)));
   f.push_back(number_or_keyword("analysis.z_top", Dimension::Length, SHZ_MEMBER(analysis.z_top), "auto", -1,
                                 negative));
+  f.push_back(integer("analysis.blocks", SHZ_MEMBER(analysis.blocks), "auto"));
+  f.push_back(with_unit(number("analysis.evolution_interval", Dimension::None, SHZ_MEMBER(analysis.evolution_interval)),
+                        "rad"));
+  f.push_back(integer("analysis.evolution_samples", SHZ_MEMBER(analysis.evolution_samples)));
   return f;
 }
 

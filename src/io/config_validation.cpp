@@ -164,6 +164,13 @@ void validate(const SimConfig& c, const Origins& origins, const std::string& sou
             "must be [begin, end] with begin < end");
   k.require(a.samples >= 1, "analysis.samples", "must be >= 1");
   if (k.number_given("analysis.z_top")) k.require(a.z_top > 0, "analysis.z_top", "must be > 0 or \"auto\"");
+  if (k.number_given("analysis.blocks")) {
+    k.require(a.blocks >= 1 && a.blocks <= a.samples, "analysis.blocks", "must be in [1, analysis.samples] or \"auto\"");
+    k.require(a.samples % a.blocks == 0, "analysis.blocks",
+              "must divide analysis.samples (" + std::to_string(a.samples) + ") so that every block holds as many samples");
+  }
+  k.require(a.evolution_interval >= 0, "analysis.evolution_interval", "must be >= 0 (0 = none)");
+  k.require(a.evolution_samples >= 1, "analysis.evolution_samples", "must be >= 1");
 }
 
 }  // namespace shz::io::detail
