@@ -39,7 +39,7 @@ namespace {
 
 const std::vector<std::string>& top_keys() {
   static const std::vector<std::string> k = {"description", "base", "out", "X", "cases", "seeds",
-                                             "seeds_by_case", "reuse_identical", "archive", "set", "jobs",
+                                             "seeds_by_case", "reuse_identical", "archive", "report", "set", "jobs",
                                              "threads", "sweep", "slurm"};
   return k;
 }
@@ -310,6 +310,12 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
     s.archive = fs::absolute(p).lexically_normal().string();
     while (s.archive.size() > 1 && s.archive.back() == '/') s.archive.pop_back();
     if (s.archive == s.out) r.fail(*n, "archive", "must not be the study directory itself");
+  }
+  if (const auto* n = root.get("report")) {
+    const std::string a = r.string(*n, "report");
+    const fs::path p = fs::path(a).is_absolute() ? fs::path(a) : dir / a;
+    if (!fs::is_regular_file(p)) r.fail(*n, "report", io::text::quoted(a) + " not found (looked for " + p.lexically_normal().string() + ")");
+    s.report = fs::absolute(p).lexically_normal().string();
   }
   if (const auto* n = root.get("set")) {
     const auto& a = r.array(*n, "set", false);

@@ -52,6 +52,10 @@ struct StudySpec {
   // where --collect finds the cases whose directory is gone; empty: none.
   // Absolute; relative in the file to the study file.
   std::string archive;
+  // A script run by --collect after the tables and figures, with the archive
+  // (else the study directory) as its argument (/usr/bin/python3 SCRIPT DIR);
+  // empty: none. Absolute; relative in the file to the study file.
+  std::string report;
   std::vector<std::string> sets;    // applied to every case
   std::vector<SweepAxis> sweeps;
   int jobs = 1;               // default of --jobs
@@ -88,8 +92,9 @@ std::string archive_dir(const StudySpec& s, const StudyCase& c);
 // case that shares another's run (same_as), that case's.
 std::string result_dir(const StudySpec& s, const std::vector<StudyCase>& cases, const StudyCase& c);
 // Copies a finished case's small outputs (results, config, profiles, blocks,
-// evolution, segregation, timeseries, log, and the fields reduced to what the
-// figures need, gzipped) into archive_dir; no-op without an archive.
+// evolution, segregation, log; timeseries.csv.gz; fields.csv.gz: the fields
+// the figures need) into archive_dir, results.json last (it marks the copy
+// finished); no-op without an archive.
 void archive_case(const StudySpec& s, const StudyCase& c);
 
 // What a case directory holds (from the files alone).

@@ -95,12 +95,13 @@ void archive_case(const StudySpec& s, const StudyCase& c) {
   fs::create_directories(to);
   // results.json last: its final_state_digest is what marks the copy finished.
   for (const char* name : {"config.toml", "profile.csv", "blocks.csv", "block_profiles.csv", "evolution.csv",
-                           "segregation.csv", "timeseries.csv", "log.txt", "results.json"}) {
-    if (std::string(name) == "results.json" && fs::exists(from / "fields.h5"))
-      write_gzip_atomic((to / "fields.csv.gz").string(), reduced_fields_csv(io::read_bundle_h5((from / "fields.h5").string())));
-    if (!fs::exists(from / name)) continue;
-    io::write_file_atomic((to / name).string(), read_file(from / name));
-  }
+                           "segregation.csv", "log.txt"})
+    if (fs::exists(from / name)) io::write_file_atomic((to / name).string(), read_file(from / name));
+  if (fs::exists(from / "timeseries.csv"))
+    write_gzip_atomic((to / "timeseries.csv.gz").string(), read_file(from / "timeseries.csv"));
+  if (fs::exists(from / "fields.h5"))
+    write_gzip_atomic((to / "fields.csv.gz").string(), reduced_fields_csv(io::read_bundle_h5((from / "fields.h5").string())));
+  io::write_file_atomic((to / "results.json").string(), read_file(from / "results.json"));
 }
 
 }  // namespace shz::cli::study

@@ -7,6 +7,7 @@
 // files. Wall times go to study_timing.csv.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "analysis/block_statistics.hpp"
 #include "cli/python_script.hpp"
 #include "cli/study.hpp"
 #include "cli/study_fits.hpp"
@@ -96,6 +98,7 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
 struct Column {
   const char* header;
   const char* path;
+  bool optional = false;  // absent from runs without blocks: no warning
 };
 const std::vector<Column>& numeric_columns() {
   static const std::vector<Column> c = {
@@ -113,6 +116,13 @@ const std::vector<Column>& numeric_columns() {
       {"mu", "friction.mu"},
       {"mu_err", "friction.mu_err"},
       {"mu_n_points", "friction.n_points"},
+      {"W_block_err[m]", "shear_band.W_block_err", true},
+      {"R_c_block_err[m]", "shear_band.R_c_block_err", true},
+      {"mu_block_err", "friction.mu_block_err", true},
+      {"r_A_minus_r_B[m]", "blocks.r_A_minus_r_B.mean", true},
+      {"r_A_minus_r_B_err[m]", "blocks.r_A_minus_r_B.err", true},
+      {"z_A_minus_z_B[m]", "blocks.z_A_minus_z_B.mean", true},
+      {"z_A_minus_z_B_err[m]", "blocks.z_A_minus_z_B.err", true},
       {"mean_r_A[m]", "segregation.A.mean_r"},
       {"mean_z_A[m]", "segregation.A.mean_z"},
       {"mean_r_B[m]", "segregation.B.mean_r"},
@@ -133,43 +143,100 @@ std::string fmt(double x, const char* f = "%.4g") {
 
 }  // namespace
 
+namespace {
+
+// One case as collect sees it: where its results are and what they say.
+struct CaseData {
+  std::string dir;     // result_dir: its own, the archive's, or the case it shares a run with
+  CaseState state = CaseState::NotStarted;
+  json res;            // results.json (null when unreadable)
+  bool have = false;
+  bool finished() const { return state == CaseState::Finished && have; }
+};
+
+// The ensemble of the finished runs of one (material case, X, sweep) point:
+// each run's window value with its block error (else its fit error), pooled
+// by ensemble_mean (docs/analysis.md, "Error bars").
+struct Quantity {
+  const char* name;
+  const char* value;
+  const char* block_err;
+  const char* fit_err;  // used when the run has no block error; may be null
+};
+const std::vector<Quantity>& ensemble_quantities() {
+  static const std::vector<Quantity> q = {
+      {"W", "shear_band.W", "shear_band.W_block_err", "shear_band.W_err"},
+      {"R_c", "shear_band.R_c", "shear_band.R_c_block_err", "shear_band.R_c_err"},
+      {"mu", "friction.mu", "friction.mu_block_err", "friction.mu_err"},
+      {"r_A_minus_r_B", "blocks.r_A_minus_r_B.mean", "blocks.r_A_minus_r_B.err", nullptr},
+      {"z_A_minus_z_B", "blocks.z_A_minus_z_B.mean", "blocks.z_A_minus_z_B.err", nullptr},
+      {"mean_r_A", "blocks.mean_r_A.mean", "blocks.mean_r_A.err", nullptr},
+      {"mean_z_A", "blocks.mean_z_A.mean", "blocks.mean_z_A.err", nullptr},
+      {"mean_r_B", "blocks.mean_r_B.mean", "blocks.mean_r_B.err", nullptr},
+      {"mean_z_B", "blocks.mean_z_B.mean", "blocks.mean_z_B.err", nullptr},
+      {"H", "filling_height", nullptr, nullptr},
+  };
+  return q;
+}
+
+RunValue run_value(const json& res, const Quantity& q) {
+  const Reader r{&res, false, nullptr};
+  double err = q.block_err ? r.num(q.block_err) : kNaN;
+  if (!std::isfinite(err) && q.fit_err) err = r.num(q.fit_err);
+  if (!q.block_err && !q.fit_err) err = 0;  // an exact number of the run (H)
+  return {r.num(q.value), err};
+}
+
+void copy_tree_file(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::create_directories(to.parent_path(), ec);
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+  if (ec) std::fprintf(stderr, "study: warning: cannot copy %s to %s: %s\n", from.c_str(), to.c_str(), ec.message().c_str());
+}
+
+}  // namespace
+
 int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) {
   fs::create_directories(s.out);
   std::map<std::string, int> missing;
   int finished = 0;
   std::vector<std::string> unfinished;
 
-  json jcases = json::array();
-  std::string csv = "index,name,case,X,seed";
-  for (const auto& ax : s.sweeps) (csv += ',') += csv_field(ax.label);
-  csv += ",status";
-  for (const auto& c : numeric_columns()) csv += std::string(",") + c.header;
-  csv += ",final_state_digest\n";
-  std::string timing = "index,name,status,wall_seconds[s],shear_wall_seconds[s],threads,particle_steps_per_second\n";
-
-  // Per-case values the fits need.
-  std::vector<double> mu(cases.size(), kNaN), mu_err(cases.size(), kNaN);
-
+  std::vector<CaseData> data(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    const StudyCase& c = cases[i];
-    const std::string dir = case_dir(s, c);
-    const CaseState st = case_state(dir);
-    json res;
-    bool have = false;
-    if (fs::exists(dir + "/results.json")) {
+    CaseData& d = data[i];
+    d.dir = result_dir(s, cases, cases[i]);
+    d.state = case_state(d.dir);
+    if (fs::exists(d.dir + "/results.json")) {
       try {
-        res = io::read_json(dir + "/results.json");
-        have = res.is_object();
+        d.res = io::read_json(d.dir + "/results.json");
+        d.have = d.res.is_object();
       } catch (const std::exception& e) {
         std::fprintf(stderr, "study: warning: %s\n", e.what());
       }
     }
-    const bool fin = st == CaseState::Finished;
+  }
+
+  json jcases = json::array();
+  std::string csv = "index,name,case,X,seed";
+  for (const auto& ax : s.sweeps) (csv += ',') += csv_field(ax.label);
+  csv += ",status,same_as";
+  for (const auto& c : numeric_columns()) csv += std::string(",") + c.header;
+  csv += ",final_state_digest\n";
+  std::string timing =
+      "index,name,status,note,wall_seconds[s],shear_wall_seconds[s],threads,particle_steps_per_second\n";
+
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const StudyCase& c = cases[i];
+    const CaseData& d = data[i];
+    const bool fin = d.state == CaseState::Finished;
     if (fin) ++finished;
     else unfinished.push_back(c.name);
+    const std::string same_as = c.same_as >= 0 ? cases[static_cast<std::size_t>(c.same_as)].name : "";
     // Only a finished run's numbers are results; an unfinished one's
     // results.json holds the preparation only.
-    Reader r{fin && have ? &res : nullptr, fin, &missing};
+    Reader r{fin && d.have ? &d.res : nullptr, fin, &missing};
+    Reader quiet{r.j, false, nullptr};
     long seed = 0;
     if (c.seed) {
       seed = *c.seed;
@@ -179,7 +246,6 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       } catch (const std::exception&) {
       }
     }
-    // CSV row.
     csv += std::to_string(c.index) + "," + csv_field(c.name) + "," + c.material_case + "," + csv_num(c.X) + "," +
            std::to_string(seed);
     json jsweep = json::object();
@@ -188,18 +254,12 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       (csv += ',') += csv_field(join(v, " "));
       jsweep[s.sweeps[a].label] = v;
     }
-    csv += std::string(",") + state_name(st);
-    std::vector<double> vals;
-    for (const auto& col : numeric_columns()) {
-      vals.push_back(r.num(col.path));
-      (csv += ',') += csv_num(vals.back());
-    }
-    const std::string digest = fin && have ? r.str("final_state_digest") : "";
+    csv += std::string(",") + state_name(d.state) + "," + csv_field(same_as);
+    for (const auto& col : numeric_columns()) (csv += ',') += csv_num((col.optional ? quiet : r).num(col.path));
+    const std::string digest = fin && d.have ? r.str("final_state_digest") : "";
     (csv += ',') += digest + "\n";
-    mu[i] = r.num("friction.mu");
-    mu_err[i] = r.num("friction.mu_err");
 
-    auto v = [&](const char* path) { return num_json(Reader{r.j, false, nullptr}.num(path)); };
+    auto v = [&](const char* path) { return num_json(quiet.num(path)); };
     json jc = {
         {"index", c.index},
         {"name", c.name},
@@ -207,8 +267,9 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
         {"X", c.X},
         {"seed", seed},
         {"sweep", jsweep},
-        {"status", state_name(st)},
-        {"dir", "cases/" + c.name},
+        {"status", state_name(d.state)},
+        {"same_as", same_as.empty() ? json(nullptr) : json(same_as)},
+        {"dir", d.dir},  // made relative to each destination below
         {"particles", {{"A", v("particles.A")}, {"B", v("particles.B")}}},
         {"filling_height", v("filling_height")},
         {"split_radius", v("cell.split_radius")},
@@ -216,14 +277,20 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
          {{"z_top", v("shear_band.z_top")},
           {"W", v("shear_band.W")},
           {"W_err", v("shear_band.W_err")},
+          {"W_block_err", v("shear_band.W_block_err")},
           {"R_c", v("shear_band.R_c")},
           {"R_c_err", v("shear_band.R_c_err")},
+          {"R_c_block_err", v("shear_band.R_c_block_err")},
           {"r2", v("shear_band.r2")},
           {"valid", [&]() {
              const json vv = v("shear_band.valid");
              return vv.is_number() ? json(vv.get<double>() != 0) : json(nullptr);
            }()}}},
-        {"friction", {{"mu", v("friction.mu")}, {"mu_err", v("friction.mu_err")}, {"n_points", v("friction.n_points")}}},
+        {"friction",
+         {{"mu", v("friction.mu")},
+          {"mu_err", v("friction.mu_err")},
+          {"mu_block_err", v("friction.mu_block_err")},
+          {"n_points", v("friction.n_points")}}},
         {"segregation",
          {{"A", {{"mean_r", v("segregation.A.mean_r")}, {"mean_z", v("segregation.A.mean_z")}}},
           {"B", {{"mean_r", v("segregation.B.mean_r")}, {"mean_z", v("segregation.B.mean_z")}}}}},
@@ -231,42 +298,98 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     };
     jcases.push_back(jc);
 
-    Reader t{have ? &res : nullptr, false, nullptr};
-    timing += std::to_string(c.index) + "," + csv_field(c.name) + "," + state_name(st) + "," +
-              csv_num(t.num("wall_seconds")) + "," + csv_num(t.num("shear_wall_seconds")) + "," +
-              csv_num(t.num("threads")) + "," + csv_num(t.num("particle_steps_per_second")) + "\n";
+    Reader t{d.have ? &d.res : nullptr, false, nullptr};
+    timing += std::to_string(c.index) + "," + csv_field(c.name) + "," + state_name(d.state) + "," +
+              csv_field(same_as.empty() ? "" : "same as " + same_as) + "," + csv_num(t.num("wall_seconds")) + "," +
+              csv_num(t.num("shear_wall_seconds")) + "," + csv_num(t.num("threads")) + "," +
+              csv_num(t.num("particle_steps_per_second")) + "\n";
   }
 
-  // Fits of mu(X), one per material case and sweep combination (seeds pooled).
+  // The ensemble of each (material case, X, sweep): seeds pooled.
+  struct Point {
+    std::string material_case;
+    std::vector<int> sweep;
+    double X;
+    std::vector<std::size_t> members;
+  };
+  std::vector<Point> points;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const StudyCase& c = cases[i];
+    auto it = std::find_if(points.begin(), points.end(), [&](const Point& p) {
+      return p.material_case == c.material_case && p.sweep == c.sweep && p.X == c.X;
+    });
+    if (it == points.end()) {
+      points.push_back({c.material_case, c.sweep, c.X, {}});
+      it = points.end() - 1;
+    }
+    it->members.push_back(i);
+  }
+  std::string ecsv = "case";
+  for (const auto& ax : s.sweeps) (ecsv += ',') += csv_field(ax.label);
+  ecsv += ",X,runs";
+  for (const auto& q : ensemble_quantities())
+    for (const char* part : {"", "_err", "_err_blocks", "_err_between"}) ecsv += std::string(",") + q.name + part;
+  ecsv += "\n";
+  json jens = json::array();
+  std::vector<EnsembleMean> mu_points(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Point& p = points[k];
+    std::string sweep_csv;
+    json jsweep = json::object();
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) {
+      const auto& v = s.sweeps[a].values[p.sweep[a]];
+      jsweep[s.sweeps[a].label] = v;
+      (sweep_csv += ',') += csv_field(join(v, " "));
+    }
+    json je = {{"case", p.material_case}, {"sweep", jsweep}, {"X", p.X}};
+    int runs = 0;
+    std::string row;
+    for (const auto& q : ensemble_quantities()) {
+      std::vector<RunValue> vals;
+      for (std::size_t i : p.members)
+        if (data[i].finished()) vals.push_back(run_value(data[i].res, q));
+      const EnsembleMean e = ensemble_mean(vals);
+      runs = std::max(runs, e.runs);
+      if (std::string(q.name) == "mu") mu_points[k] = e;
+      for (double x : {e.mean, e.err, e.err_blocks, e.err_between}) (row += ',') += csv_num(x);
+      je[q.name] = {{"mean", num_json(e.mean)}, {"err", num_json(e.err)}, {"err_blocks", num_json(e.err_blocks)},
+                    {"err_between", num_json(e.err_between)}, {"runs", e.runs}};
+    }
+    je["runs"] = runs;
+    ecsv += p.material_case + sweep_csv + "," + csv_num(p.X) + "," + std::to_string(runs) + row + "\n";
+    jens.push_back(je);
+  }
+
+  // Fits of mu(X), one per material case and sweep combination, over the
+  // ensemble points weighted by their errors.
   json jfits = json::array();
   std::string fcsv = "case";
   for (const auto& ax : s.sweeps) (fcsv += ',') += csv_field(ax.label);
   fcsv += ",quantity,model,mu_0,mu_0_err,a,a_err,cov_mu_0_a,chi2,dof,n_points,weighted,error_scale,note\n";
   std::vector<std::string> summary;
   std::set<std::pair<std::string, std::vector<int>>> groups_done;
-  for (const auto& c0 : cases) {
-    const auto key = std::make_pair(c0.material_case, c0.sweep);
+  for (const auto& p0 : points) {
+    const auto key = std::make_pair(p0.material_case, p0.sweep);
     if (!groups_done.insert(key).second) continue;
+    const std::string model = mu_model(p0.material_case);
     std::vector<double> x, y, e;
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      if (cases[i].material_case != c0.material_case || cases[i].sweep != c0.sweep) continue;
-      const std::string model = mu_model(c0.material_case);
-      x.push_back(model == "linear" ? cases[i].X : cases[i].X * cases[i].X);
-      y.push_back(mu[i]);
-      e.push_back(mu_err[i]);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (points[k].material_case != p0.material_case || points[k].sweep != p0.sweep) continue;
+      x.push_back(model == "linear" ? points[k].X : points[k].X * points[k].X);
+      y.push_back(mu_points[k].mean);
+      e.push_back(mu_points[k].err);
     }
-    const std::string model = mu_model(c0.material_case);
     const std::string formula = model == "linear" ? "mu = mu_0 + a X" : "mu = mu_0 + a X^2";
     const LineFit f = fit_line(x, y, e);
     json jsweep = json::object();
     std::string sweep_csv;
     for (std::size_t a = 0; a < s.sweeps.size(); ++a) {
-      const auto& v = s.sweeps[a].values[c0.sweep[a]];
+      const auto& v = s.sweeps[a].values[p0.sweep[a]];
       jsweep[s.sweeps[a].label] = v;
       (sweep_csv += ',') += csv_field(join(v, " "));
     }
     const double na = kNaN;
-    json jf = {{"case", c0.material_case},
+    json jf = {{"case", p0.material_case},
                {"sweep", jsweep},
                {"quantity", "mu"},
                {"model", formula},
@@ -283,13 +406,13 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
                {"error_scale", f.scale},
                {"note", f.note}};
     jfits.push_back(jf);
-    fcsv += c0.material_case + sweep_csv + ",mu," + csv_field(formula) + "," + csv_num(f.ok ? f.c0 : na) + "," +
+    fcsv += p0.material_case + sweep_csv + ",mu," + csv_field(formula) + "," + csv_num(f.ok ? f.c0 : na) + "," +
             csv_num(f.ok ? f.c0_err : na) + "," + csv_num(f.ok ? f.c1 : na) + "," + csv_num(f.ok ? f.c1_err : na) +
             "," + csv_num(f.ok ? f.cov01 : na) + "," + csv_num(f.ok ? f.chi2 : na) + "," + std::to_string(f.dof) +
             "," + std::to_string(f.n) + "," + (f.weighted ? "1" : "0") + "," + csv_num(f.scale) + "," +
             csv_field(f.note) + "\n";
-    std::string line = "  " + c0.material_case;
-    for (std::size_t a = 0; a < s.sweeps.size(); ++a) line += " " + s.sweeps[a].label + std::to_string(c0.sweep[a]);
+    std::string line = "  " + p0.material_case;
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) line += " " + s.sweeps[a].label + std::to_string(p0.sweep[a]);
     line += ": " + formula + ": ";
     if (f.ok)
       line += "mu_0 = " + fmt(f.c0) + " +- " + fmt(f.c0_err) + ", a = " + fmt(f.c1) + " +- " + fmt(f.c1_err) + " (" +
@@ -301,6 +424,8 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
 
   json sweep_def = json::object();
   for (const auto& ax : s.sweeps) sweep_def[ax.label] = ax.values;
+  json seeds_by_case = json::object();
+  for (const auto& [k, v] : s.seeds_by_case) seeds_by_case[k] = v;
   json doc = {
       {"study",
        {{"name", s.name},
@@ -309,16 +434,36 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
         {"X", s.X},
         {"cases", s.cases},
         {"seeds", s.seeds},
+        {"seeds_by_case", seeds_by_case},
         {"set", s.sets},
         {"sweep", sweep_def},
         {"n_cases", cases.size()},
         {"n_finished", finished}}},
       {"units", {{"length", "m"}, {"mu", "1"}}},
       {"cases", jcases},
+      {"ensemble", jens},
       {"fits", jfits},
   };
+  // The case directories relative to where the document lies, so that the
+  // archive's copy points into the archive wherever it is checked out.
+  // In the archive's copy a case points to its archived copy when there is one.
+  auto doc_for = [&](const std::string& base) {
+    json d = doc;
+    const bool in_archive = !s.archive.empty() && base == s.archive;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const StudyCase& c = cases[i];
+      std::string dir = data[i].dir;
+      if (in_archive) {
+        const std::string a = archive_dir(s, c.same_as >= 0 ? cases[static_cast<std::size_t>(c.same_as)] : c);
+        if (case_state(a) == CaseState::Finished) dir = a;
+      }
+      d["cases"][i]["dir"] = fs::path(dir).lexically_relative(base).string();
+    }
+    return d;
+  };
   io::write_file_atomic(s.out + "/study_results.csv", csv);
-  io::write_json_atomic(s.out + "/study_results.json", doc);
+  io::write_json_atomic(s.out + "/study_results.json", doc_for(s.out));
+  io::write_file_atomic(s.out + "/study_ensemble.csv", ecsv);
   io::write_file_atomic(s.out + "/study_fits.csv", fcsv);
   io::write_file_atomic(s.out + "/study_timing.csv", timing);
 
@@ -332,7 +477,8 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     std::fprintf(stderr, "study: warning: %zu of %zu cases not finished (%s): their rows are nan\n",
                  unfinished.size(), cases.size(), names.c_str());
   }
-  std::fprintf(stderr, "study: collected %d/%zu finished cases into %s/study_results.csv, .json (fits in study_fits.csv)\n",
+  std::fprintf(stderr, "study: collected %d/%zu finished cases into %s/study_results.csv, .json (ensemble in "
+               "study_ensemble.csv, fits in study_fits.csv)\n",
                finished, cases.size(), s.out.c_str());
   for (const auto& l : summary) std::fprintf(stderr, "%s\n", l.c_str());
 
@@ -347,6 +493,27 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       if (rc != 0)
         std::fprintf(stderr, "study: warning: plot_study.py failed (exit %d): tables are written, figures may be missing\n",
                      rc);
+    }
+  }
+  if (!s.archive.empty()) {
+    fs::create_directories(s.archive);
+    io::write_file_atomic(s.archive + "/study_results.csv", csv);
+    io::write_json_atomic(s.archive + "/study_results.json", doc_for(s.archive));
+    io::write_file_atomic(s.archive + "/study_ensemble.csv", ecsv);
+    io::write_file_atomic(s.archive + "/study_fits.csv", fcsv);
+    io::write_file_atomic(s.archive + "/study_timing.csv", timing);
+    std::error_code ec;
+    if (fs::is_directory(s.out + "/figures", ec))
+      for (const auto& e : fs::directory_iterator(s.out + "/figures", ec))
+        if (e.is_regular_file()) copy_tree_file(e.path(), fs::path(s.archive) / "figures" / e.path().filename());
+    std::fprintf(stderr, "study: tables%s copied to the archive %s\n", plot ? " and figures" : "", s.archive.c_str());
+  }
+  if (!s.report.empty()) {
+    if (!fs::exists(s.report)) {
+      std::fprintf(stderr, "study: warning: report script %s not found\n", s.report.c_str());
+    } else {
+      const int rc = run_python_script(s.report, s.archive.empty() ? s.out : s.archive);
+      if (rc != 0) std::fprintf(stderr, "study: warning: report script %s failed (exit %d)\n", s.report.c_str(), rc);
     }
   }
   return finished;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "cli/model.hpp"
 #include "cli/study.hpp"
 #include "cli/study_fits.hpp"
 #include "cli_harness.hpp"
@@ -372,6 +373,90 @@ TEST(StudyCollect, FixtureGivesTablesAndTheFitsOfSpec7) {
     EXPECT_TRUE(fs::exists(dir + "/study/figures/" + std::string(f) + ".pdf")) << f;
   }
   EXPECT_EQ(pl.out.find("failed"), std::string::npos) << pl.out;
+}
+
+// The protocol study (issue 27): the real case with 3 seeds, the others with 1,
+// and the identical models of X = 0 and X = 1 run once.
+TEST(StudyFile, ProtocolSeedsByCaseAndIdenticalModelsRunOnce) {
+  const std::string out = fresh_dir("protocol");
+  const st::StudySpec s = st::load_study(source("configs/study-protocol.toml"), out);
+  const auto cases = st::enumerate_cases(s);
+  ASSERT_EQ(cases.size(), 7u * 3 + 4 * 7);  // real: 7 X x 3 seeds; 4 cases x 7 X x 1 seed
+  EXPECT_EQ(cases[0].name, "real_X0_s1");
+  EXPECT_EQ(cases[2].name, "real_X0_s3");
+  EXPECT_EQ(cases[20].name, "real_X1_s3");
+  EXPECT_EQ(cases[21].name, "E_soft_mu_real_X0_s1");
+  EXPECT_EQ(s.archive, fs::weakly_canonical(source("docs/results/protocol")).string());
+  std::vector<std::pair<std::string, std::string>> shared;
+  for (const auto& c : cases)
+    if (c.same_as >= 0) shared.emplace_back(c.name, cases[static_cast<std::size_t>(c.same_as)].name);
+  // SPEC §5: at X = 0 only species A exists, whose material the E_soft and
+  // mu_soft cases leave as real; at X = 1 only B, which E_hard and mu_hard leave.
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"E_soft_mu_real_X0_s1", "real_X0_s1"}, {"E_hard_mu_real_X1_s1", "real_X1_s1"},
+      {"E_real_mu_soft_X0_s1", "real_X0_s1"}, {"E_real_mu_hard_X1_s1", "real_X1_s1"}};
+  EXPECT_EQ(shared, expected);
+  // Different models stay apart: A at E = 5 MPa, or A at mu = 0.2.
+  const auto cfg = [&](const st::StudyCase& c) { return io::load_config_file(s.base_path, c.overrides); };
+  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[28])));  // E_hard_mu_real_X0
+  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[42])));  // E_real_mu_hard_X0
+  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[1])));   // another seed
+  for (const char* f : {"configs/study-protocol-full.toml", "configs/study-protocol-restitution.toml"}) {
+    const st::StudySpec o = st::load_study(source(f), out);
+    for (const auto& c : st::enumerate_cases(o)) EXPECT_EQ(st::plan_case(o, c, false).action, st::CasePlan::Fresh) << f;
+  }
+}
+
+TEST(StudyFile, SeedsByCaseMustNameAStudyCase) {
+  EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\ncases = [\"real\"]\n[seeds_by_case]\nE_soft_mu_real = [1]\n")
+                .find("seeds_by_case.E_soft_mu_real: 'E_soft_mu_real' is not one of the study's cases"),
+            std::string::npos);
+  EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\nreuse_identical = 1\n").find("must be true or false"),
+            std::string::npos);
+}
+
+// Three seeds of one point with block errors: the ensemble mean is the mean of
+// the runs' values, its error the larger of the propagated block errors and
+// the runs' scatter (docs/analysis.md, "Error bars"); a case whose directory
+// is gone is read from the archive, and the archive's tables point into it.
+TEST(StudyCollect, EnsemblePoolsSeedsAndTheArchiveReplacesGoneRuns) {
+  const std::string dir = fresh_dir("ensemble");
+  const std::string p = study_file(dir, "X = [0.5]\nseeds = [1, 2, 3]\narchive = \"" + dir + "/archive\"\n");
+  const double W[] = {0.0090, 0.0094, 0.0098}, Wb[] = {1e-4, 1e-4, 1e-4};
+  for (int k = 0; k < 3; ++k) {
+    const std::string c = dir + "/study/cases/real_X0.5_s" + std::to_string(k + 1);
+    fake_case(c, "real", 0.5, 0.19 + 0.01 * k, 0.001);
+    json j = io::read_json(c + "/results.json");
+    j["shear_band"]["W"] = W[k];
+    j["shear_band"]["W_block_err"] = Wb[k];
+    j["friction"]["mu_block_err"] = 0.02;
+    write_text(c + "/results.json", j.dump(2));
+  }
+  ASSERT_EQ(run_cli("study " + p + " --collect --no-plot").code, 0);
+  const auto rows = csv_rows(dir + "/study/study_ensemble.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  const auto& h = rows[0];
+  EXPECT_EQ(rows[1][col(h, "runs")], "3");
+  EXPECT_NEAR(std::stod(rows[1][col(h, "W")]), 0.0094, 1e-15);
+  // Scatter: sd 0.0004 / sqrt 3 = 2.31e-4 > propagated sqrt(3e-8)/3 = 5.77e-5.
+  EXPECT_NEAR(std::stod(rows[1][col(h, "W_err_blocks")]), std::sqrt(3e-8) / 3, 1e-15);
+  EXPECT_NEAR(std::stod(rows[1][col(h, "W_err")]), 0.0004 / std::sqrt(3.0), 1e-15);
+  // mu: scatter sd 0.01 / sqrt 3 = 0.00577 < propagated 0.02 / sqrt 3 = 0.01155.
+  EXPECT_NEAR(std::stod(rows[1][col(h, "mu_err")]), 0.02 / std::sqrt(3.0), 1e-15);
+
+  // Nothing was archived by collect itself (the scheduler archives a run as it
+  // finishes); archive the three, then lose the run directories.
+  const st::StudySpec s = st::load_study(p);
+  for (const auto& c : st::enumerate_cases(s)) st::archive_case(s, c);
+  const std::string before = read_file(dir + "/study/study_results.csv");
+  fs::remove_all(dir + "/study");
+  ASSERT_EQ(run_cli("study " + p + " --collect --no-plot").code, 0);
+  EXPECT_EQ(read_file(dir + "/study/study_results.csv"), before);
+  EXPECT_EQ(read_file(dir + "/archive/study_results.csv"), before);
+  const json j = io::read_json(dir + "/archive/study_results.json");
+  EXPECT_EQ(j["cases"][0]["dir"], "cases/real_X0.5_s1");
+  const CmdResult l = run_cli("study " + p + " --list");
+  EXPECT_NE(l.out.find("finished (archive)"), std::string::npos) << l.out;
 }
 
 // --------------------------------------------------------------- slow: real runs
