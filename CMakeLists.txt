@@ -114,6 +114,11 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+# scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up
+# archives; Debian's python3, where numpy, matplotlib and pytest are installed.
+add_test(NAME scripts.protocol_report
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/scripts/test_protocol_report.py)
+set_tests_properties(scripts.protocol_report PROPERTIES TIMEOUT 600)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -502,11 +502,13 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     io::write_file_atomic(s.archive + "/study_ensemble.csv", ecsv);
     io::write_file_atomic(s.archive + "/study_fits.csv", fcsv);
     io::write_file_atomic(s.archive + "/study_timing.csv", timing);
+    // A study with a report script draws the archive's figures itself.
     std::error_code ec;
-    if (fs::is_directory(s.out + "/figures", ec))
+    if (s.report.empty() && fs::is_directory(s.out + "/figures", ec))
       for (const auto& e : fs::directory_iterator(s.out + "/figures", ec))
         if (e.is_regular_file()) copy_tree_file(e.path(), fs::path(s.archive) / "figures" / e.path().filename());
-    std::fprintf(stderr, "study: tables%s copied to the archive %s\n", plot ? " and figures" : "", s.archive.c_str());
+    std::fprintf(stderr, "study: tables%s copied to the archive %s\n", plot && s.report.empty() ? " and figures" : "",
+                 s.archive.c_str());
   }
   if (!s.report.empty()) {
     if (!fs::exists(s.report)) {
