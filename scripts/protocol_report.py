@@ -6,7 +6,8 @@
 ARCHIVE_DIR is a study archive (docs/results/protocol): study_results.json
 (written by 'shearzone study ... --collect') and cases/NAME/ with each run's
 results.json, profile.csv, block_profiles.csv, evolution.csv, fields.csv.gz.
-The sibling archives ARCHIVE_DIR/../protocol-full (full 360-degree cell) and
+The sibling archives ARCHIVE_DIR/../protocol-full (full 360-degree cell),
+ARCHIVE_DIR/../protocol-wedge40 (the wedge through the full cell's window) and
 ARCHIVE_DIR/../protocol-restitution (A_n calibrated to e = 0.7) are used when
 present.
 
@@ -1724,11 +1725,36 @@ def section_claims(A, st):
     return "\n".join(out)
 
 
-def section_wedge_full(A, F):
+def section_wedge_full(A, F, W40=None):
     out = ["### Reduced setting against the full cell", ""]
     if F is None:
         warn("no full-cell archive: section skipped")
         return "\n".join(out + [NO_DATA + ": no archive protocol-full.", ""])
+    # Like for like: the same window (lambda 25-40, 450 samples, 5 blocks) in
+    # both settings (configs/study-protocol-wedge40.toml).
+    main_ok = []
+    if W40 is not None:
+        out += ["**Main windows, λ 25–40 in both** (the wedge: configs/study-protocol-wedge40.toml, seeds pooled "
+                "as the ensemble; the full cell: its main window ± block error):", ""]
+        rows = []
+        for X in (0.5, 0.0):
+            full = F.run("real", X, 1)
+            for q, name, fmt in (("W", "W at z_top [mm]", f_mm), ("R_c", "R_c at z_top [mm]", f_mm), ("mu", "μ", f_mu)):
+                wv, we = W40.ens("real", X, q)
+                vk, bk, fk = ENSEMBLE_Q[q]
+                fv, fe = full.value(vk, (bk, fk)) if full else (NAN, NAN)
+                d, de = difference(wv, we, fv, fe)
+                sg = n_sigma(d, de)
+                if isfin(sg):
+                    main_ok.append(abs(sg) <= 2)
+                rows.append(["X = %g: %s" % (X, name),
+                             "%s (%d seeds)" % (fmt(wv, we), W40.ens_runs("real", X)) if isfin(wv) else NO_DATA,
+                             fmt(fv, fe) if isfin(fv) else NO_DATA, ("%+.1f" % sg) if isfin(sg) else NO_DATA])
+        out += [md_table(["quantity", "wedge, λ 25–40", "full cell, λ 25–40", "difference / combined error"], rows), ""]
+        if main_ok:
+            out += ["**Main windows: the wedge is %sfaithful within 2 combined σ** (%d of %d comparisons within 2σ)."
+                    % ("" if all(main_ok) else "not ", sum(main_ok), len(main_ok)), ""]
+    out += ["**2.5-rad windows**, for the protocol runs (λ to 100) against the full cell:", ""]
     out += ["Mean ± s.e. of the 2.5-rad evolution windows with λ_begin in [25, 37.5] (λ 25–40) in both; "
             "wedge: per seed, then pooled like the ensemble; full cell: its windows. Last column: the full "
             "cell's main window (λ 25–40) ± block error.", ""]
@@ -1756,8 +1782,8 @@ def section_wedge_full(A, F):
         out += [md_table(["quantity", "wedge (seeds)", "full cell", "difference / combined error",
                           "full cell, main window ± block err"], rows), ""]
     if faithful:
-        out.append("**The wedge is %sfaithful within 2 combined σ for every quantity** (%d of %d comparisons "
-                   "within 2σ)." % ("" if all(faithful) else "not ", sum(faithful), len(faithful)))
+        out.append("2.5-rad windows: the wedge is %sfaithful within 2 combined σ for every quantity (%d of %d "
+                   "comparisons within 2σ)." % ("" if all(faithful) else "not ", sum(faithful), len(faithful)))
     else:
         out.append("Wedge against full cell: " + NO_DATA + ".")
     out.append("")
@@ -1858,7 +1884,7 @@ FIGURE_NAMES = ("omega_maps", "omega_profiles_X0.5", "strain_rate_X0.5", "band_v
                 "wedge_vs_full")
 
 
-def build_report(A, F, R, figdir_rel):
+def build_report(A, F, R, figdir_rel, W40=None):
     st = steady_table(A)
     n_fin = len({r.dir for r in A.runs_all})
     head = ["<!-- written by scripts/protocol_report.py; do not edit by hand -->", "",
@@ -1868,7 +1894,7 @@ def build_report(A, F, R, figdir_rel):
     figs = [n for n in FIGURE_NAMES if os.path.isfile(os.path.join(A.path, "figures", n + ".png"))]
     if figs:
         head += ["Figures: " + ", ".join("[%s](%s/%s.png)" % (n, figdir_rel, n) for n in figs) + ".", ""]
-    parts = [section_claims(A, st), section_wedge_full(A, F), section_An(A, R), section_numbers(A)]
+    parts = [section_claims(A, st), section_wedge_full(A, F, W40), section_An(A, R), section_numbers(A)]
     return "\n".join(head) + "\n" + "\n".join(parts)
 
 
@@ -1914,6 +1940,7 @@ def main(argv=None):
         return 1
     parent = os.path.dirname(os.path.abspath(args.archive.rstrip("/")))
     F = Archive.load(os.path.join(parent, "protocol-full"), "full-cell")
+    W40 = Archive.load(os.path.join(parent, "protocol-wedge40"), "wedge, lambda 25-40")
     R = Archive.load(os.path.join(parent, "protocol-restitution"), "restitution")
     if not A.runs_all:
         warn("%s has no finished runs" % args.archive)
@@ -1933,7 +1960,7 @@ def main(argv=None):
         if F is not None:
             guarded("wedge_vs_full", fig_wedge_vs_full, A, F, figdir)
     report_path = os.path.join(A.path, "report.md")
-    text = build_report(A, F, R, "figures")
+    text = build_report(A, F, R, "figures", W40)
     with open(report_path + ".tmp", "w") as f:
         f.write(text)
     os.replace(report_path + ".tmp", report_path)
@@ -1941,7 +1968,7 @@ def main(argv=None):
     results_md = os.path.normpath(os.path.join(A.path, "..", "..", "RESULTS.md"))
     if os.path.isfile(results_md):
         rel = os.path.relpath(figdir, os.path.dirname(results_md))
-        splice(results_md, build_report(A, F, R, rel))
+        splice(results_md, build_report(A, F, R, rel, W40))
     return 0
 
 
