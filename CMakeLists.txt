@@ -90,6 +90,9 @@ add_executable(shearzone ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(shearzone PRIVATE shz_cli)
 set_target_properties(shearzone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The Python package's extension module (python/, docs/python.md).
+include(${CMAKE_SOURCE_DIR}/python/shearzone.cmake)
+
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)

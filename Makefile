@@ -5,7 +5,7 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 DEMO_DIR ?= runs/demo
 
-.PHONY: all deps build demo test test-fast test-asan fuzz bench clean
+.PHONY: all deps build demo test test-fast test-python test-asan fuzz bench clean
 
 all: build
 
@@ -21,15 +21,22 @@ demo: build
 	./$(BUILD)/shearzone plot $(DEMO_DIR)
 	@echo "demo: results, VTU snapshots (open $(DEMO_DIR)/snapshots.pvd in ParaView) and figures in $(DEMO_DIR)/"
 
-# The whole suite: unit + physics tests (Release), the same unit tests under
+# The whole suite: unit + physics tests (Release), the Python package's tests
+# (pytest, docs/python.md), the same unit tests under
 # ASan+UBSan (tests named *Slow* are skipped there: too slow instrumented), and a bounded libFuzzer run of the config loader.
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory test-python
 	@$(MAKE) --no-print-directory test-asan
 	@$(MAKE) --no-print-directory fuzz
 
 test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory test-python
+
+# python/tests against $(BUILD) (pytest's "no tests collected" passes: scripts/run-pytest.sh).
+test-python: build
+	@bash scripts/run-pytest.sh $(BUILD)
 
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DSHZ_SANITIZE=ON > /dev/null

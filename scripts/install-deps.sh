@@ -7,7 +7,8 @@ PKGS=(build-essential cmake pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       libhdf5-dev libgsl-dev libomp-dev
       clang libclang-rt-14-dev
-      python3 python3-matplotlib python3-numpy)
+      python3 python3-matplotlib python3-numpy
+      python3-dev python3-h5py python3-pandas python3-pytest python3-setuptools pybind11-dev)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
