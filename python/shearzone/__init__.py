@@ -11,11 +11,11 @@ docs/python.md has the details and a worked example.
 """
 import importlib
 
-from ._run import Fields, MissingOutput, Run, Sample, Samples, Snapshot, Snapshots
+from ._run import Fields, MissingOutput, Run, Sample, Snapshot, Snapshots
 from ._study import Study
 from .engine import Cell, RunFailed, RunInterrupted, binary, build_dir, contact, core, resume, run
 
-__all__ = ["Run", "Study", "Fields", "Snapshot", "Snapshots", "Sample", "Samples", "MissingOutput",
+__all__ = ["Run", "Study", "Fields", "Snapshot", "Snapshots", "Sample", "MissingOutput",
            "plot", "run", "resume", "contact", "Cell", "RunFailed", "RunInterrupted", "core", "build_dir", "binary"]
 
 

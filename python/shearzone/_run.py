@@ -51,7 +51,7 @@ class Run:
     run.segregation  DataFrame: axis ('r' or 'z'), lo, hi, center [m], p_A, p_B
     run.fields       Fields: the coarse-grained fields as (n_z, n_r) grids
     run.snapshots    Snapshots: the particle snapshots (positions, velocities, species)
-    run.samples      Samples: the coarse-graining samples (particles and contacts)
+    run.samples      list of Sample: the coarse-graining samples (particles and contacts)
     run.log          log.txt as text
 
     A file the run does not hold raises MissingOutput (a FileNotFoundError)
@@ -135,7 +135,7 @@ class Run:
     def samples(self):
         """The coarse-graining samples (samples/*.h5), in the order they were taken."""
         d = self._need("samples")
-        return Samples(sorted(os.path.join(d, f) for f in os.listdir(d) if f.endswith(".h5")))
+        return [Sample(os.path.join(d, f)) for f in sorted(os.listdir(d)) if f.endswith(".h5")]
 
 
 def _text(v):
@@ -297,27 +297,19 @@ class Snapshot:
         return len(self.ids)
 
 
-class Snapshots:
-    """The snapshots listed in a snapshots.pvd, in its order (time order)."""
+class Snapshots(list):
+    """The Snapshots listed in a snapshots.pvd, in its order (time order)."""
 
     def __init__(self, pvd):
         base = os.path.dirname(pvd)
         root = ET.parse(pvd).getroot()
-        self._items = [Snapshot(os.path.join(base, d.get("file")), float(d.get("timestep")))
-                       for d in root.iter("DataSet")]
-
-    def __len__(self):
-        return len(self._items)
-
-    def __getitem__(self, k):
-        return self._items[k]
-
-    def __iter__(self):
-        return iter(self._items)
+        super().__init__(Snapshot(os.path.join(base, d.get("file")), float(d.get("timestep")))
+                         for d in root.iter("DataSet"))
 
     @property
     def times(self):
-        return np.array([s._time for s in self._items])
+        """The snapshots' times [s] as the .pvd lists them."""
+        return np.array([s._time for s in self])
 
 
 class Sample:
@@ -357,17 +349,3 @@ class Sample:
     def time(self):
         with h5py.File(self.path, "r") as h:
             return float(h["time"][0])
-
-
-class Samples:
-    def __init__(self, paths):
-        self._items = [Sample(p) for p in paths]
-
-    def __len__(self):
-        return len(self._items)
-
-    def __getitem__(self, k):
-        return self._items[k]
-
-    def __iter__(self):
-        return iter(self._items)

@@ -39,6 +39,7 @@ Cell::Cell(const SimConfig& config, int threads) : m_(cli::build_model(config)) 
   omega_ = m_.omega;
   start_step_ = e_->steps();
   layout_ = layout();
+  ids_ = e_->particles().id;
 }
 
 void Cell::run(long n) {
@@ -47,8 +48,10 @@ void Cell::run(long n) {
   e_->run(n);
   angle_ += omega_ * m_.dt * static_cast<double>(n);
   std::vector<const void*> now = layout();
-  if (now != layout_) {
+  const std::vector<std::int64_t>& ids = e_->particles().id;
+  if (now != layout_ || ids != ids_) {
     layout_ = std::move(now);
+    ids_ = ids;
     ++layout_version_;
   }
 }

@@ -54,13 +54,14 @@ class Cell {
   long shear_steps_done() const { return e_->steps() - start_step_; }
   int threads() const { return threads_; }
 
-  // Grows each time a run() moved or resized one of the particle arrays
-  // (the engine re-sorts its particles by cell every so many rebuilds, and
-  // its per-thread tail can reallocate them): views taken before then no
-  // longer point into the engine's arrays.
+  // Grows each time a run() moved one of the particle arrays or reordered
+  // the particles (the engine re-sorts them by cell every so many rebuilds,
+  // into new arrays, and its per-thread tail can reallocate them): views
+  // taken before then no longer show the engine's particles.
   std::uint64_t layout_version() const { return layout_version_; }
 
  private:
+  // The arrays' addresses; with ids_, the particle order.
   std::vector<const void*> layout() const;
 
   cli::Model m_;
@@ -72,6 +73,9 @@ class Cell {
   int threads_ = 0;
   std::uint64_t layout_version_ = 0;
   std::vector<const void*> layout_;
+  // The order as of the last layout check: a re-sort that happened to give
+  // every array back an address it had before still changes it.
+  std::vector<std::int64_t> ids_;
 };
 
 }  // namespace shz::py
