@@ -48,6 +48,10 @@ def core():
     global _core_module
     if _core_module is not None:
         return _core_module
+    # The CLI's short barrier spin (src/io/runtime_env.hpp says why: libgomp's
+    # long default collapses on shared cores). libgomp reads it as it loads,
+    # so it counts only if nothing loaded libgomp before; a user's value stays.
+    os.environ.setdefault("GOMP_SPINCOUNT", "3000")
     pkg = sys.modules[__package__]
     try:
         _core_module = importlib.import_module(__package__ + "._core")
