@@ -84,8 +84,12 @@ def _axes(ax, figsize, nrows=1, ncols=1, **kw):
 # ---------------------------------------------------------------- run data
 
 def _results(run):
-    """results.json, or {} when the run has none."""
-    return run.results if run.has("results.json") else {}
+    """results.json, or {} when the run has none (or an unreadable one:
+    run_figures says so once)."""
+    try:
+        return run.results if run.has("results.json") else {}
+    except (OSError, ValueError):
+        return {}
 
 
 PROFILE_COLUMNS = ("z", "R_c", "R_c_err", "W", "W_err", "r2", "valid")
@@ -97,7 +101,11 @@ def valid_profile(run):
     columns z, R_c, W, valid)."""
     if not run.has("profile.csv"):
         return None
-    prof = run.profile
+    try:
+        prof = run.profile
+    except (OSError, ValueError) as e:
+        _warn("cannot read %s (%s): shear-band fits skipped" % (run.file("profile.csv"), e))
+        return None
     if not all(c in prof and prof[c].dtype.kind in "fi" for c in ("z", "R_c", "W", "valid")):
         return None
     ok = ((prof["valid"] > 0.5) & np.isfinite(prof["R_c"]) & np.isfinite(prof["W"])).to_numpy()
@@ -622,6 +630,11 @@ def run_figures(run, outdir=None, tag="plot_run"):
     with plt.rc_context(STYLE):
         if not run.has("results.json"):
             _warn("results.json not found: figures drawn without the run's metadata")
+        else:
+            try:
+                run.results
+            except (OSError, ValueError) as e:
+                _warn("cannot read results.json (%s): figures drawn without the run's metadata" % e)
         g = None
         if run.has("fields.h5") or run.has("fields.csv"):
             try:

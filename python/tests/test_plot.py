@@ -61,6 +61,19 @@ def test_a_missing_input_skips_only_its_figures(tiny_run, tmp_path, saved):
     assert sorted(done) == sorted(n for n in sz.plot.RUN_FIGURES if n != "segregation")
 
 
+def test_an_unreadable_results_json_costs_only_what_needs_it(tiny_run, tmp_path, saved):
+    d = tmp_path / "run"
+    shutil.copytree(tiny_run, d, ignore=shutil.ignore_patterns("samples", "checkpoints"))
+    (d / "results.json").write_text("{ truncated")
+    with pytest.warns(sz.plot.ShearzoneWarning) as w:
+        done = sz.plot.run_figures(sz.Run(d), outdir=str(tmp_path / "figs"))
+    text = "\n".join(str(m.message) for m in w)
+    assert "cannot read results.json" in text
+    assert "omega_o = " in text  # taken from the rotating core instead of cell.omega
+    # band_profiles needs H and R_s from results.json; the others draw without them.
+    assert sorted(done) == sorted(n for n in sz.plot.RUN_FIGURES if n != "band_profiles")
+
+
 def test_study_figures(tiny_study, tmp_path, saved):
     # (`shearzone study --collect` drawing these through scripts/plot_study.py
     # is tested in tests/cli/test_study.cpp.)
