@@ -49,6 +49,9 @@ class Run:
     run.timeseries   pandas DataFrame: t [s], lambda [rad], kinetic_energy [J], ...
     run.profile      DataFrame: z, R_c, R_c_err, W, W_err [m], r2, valid per height
     run.segregation  DataFrame: axis ('r' or 'z'), lo, hi, center [m], p_A, p_B
+    run.blocks       DataFrame: the main window's blocks (docs/analysis.md, "Windows and error bars")
+    run.block_profiles  DataFrame: window, z, R_c, W, ... of every block
+    run.evolution    DataFrame: the lambda-resolved series (W, R_c, mu, species' mean r and z per window)
     run.fields       Fields: the coarse-grained fields as (n_z, n_r) grids
     run.snapshots    Snapshots: the particle snapshots (positions, velocities, species)
     run.samples      list of Sample: the coarse-graining samples (particles and contacts)
@@ -61,6 +64,9 @@ class Run:
     timeseries = _Table("timeseries.csv", "timeseries.csv as a DataFrame (units in .attrs['units'])")
     profile = _Table("profile.csv", "profile.csv (shear band per height) as a DataFrame")
     segregation = _Table("segregation.csv", "segregation.csv (p(r), p(z) per species) as a DataFrame")
+    blocks = _Table("blocks.csv", "blocks.csv (the main window's blocks: W, R_c, mu, species means) as a DataFrame")
+    block_profiles = _Table("block_profiles.csv", "block_profiles.csv (every block's band fit per height) as a DataFrame")
+    evolution = _Table("evolution.csv", "evolution.csv (W, R_c, mu, species means per lambda window) as a DataFrame")
 
     def __init__(self, path):
         self.path = os.fspath(path)
@@ -80,12 +86,16 @@ class Run:
         return os.path.join(self.path, name)
 
     def has(self, name):
-        """Whether the run holds the file `name` (e.g. "profile.csv")."""
-        return os.path.exists(self.file(name))
+        """Whether the run holds the file `name` (e.g. "profile.csv"), or its gzipped copy."""
+        return os.path.exists(self.file(name)) or os.path.exists(self.file(name) + ".gz")
 
     def _need(self, name):
         p = self.file(name)
         if not os.path.exists(p):
+            # A study archive keeps some tables gzipped (docs/study.md, "Archive");
+            # pandas reads them as they are.
+            if os.path.exists(p + ".gz"):
+                return p + ".gz"
             raise MissingOutput("run %s has no %s" % (self.path, name))
         return p
 
