@@ -33,6 +33,8 @@ int run_analyze(const AnalyzeOptions& o) {
       throw std::invalid_argument("analyze: only analysis.* keys may be changed (got --set " + s + ")");
   if (!fs::exists(dir.path("config.toml")) || !fs::exists(dir.path("results.json")))
     throw std::invalid_argument("analyze: '" + o.dir + "' is not a finished shearzone run (no config.toml/results.json)");
+  // It rewrites the run's fields and results: not while a run or another analyze writes them.
+  dir = io::RunDirectory::open_for_writing(o.dir, "shearzone analyze");
   const SimConfig cfg = io::load_config_file(dir.path("config.toml"), o.sets);
   const Model m = build_model(cfg);
   const nlohmann::json res = io::read_json(dir.path("results.json"));

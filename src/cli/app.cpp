@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/simulation.hpp"
 #include "io/config_loader.hpp"
+#include "io/file_lock.hpp"
 #include "io/source_version.hpp"
 
 namespace shz::cli {
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
   }
   try {
     return reg.run();
+  } catch (const io::LockBusy& e) {  // another process owns the directory: nothing was done
+    std::cerr << "shearzone: error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const io::ConfigError& e) {
     std::cerr << "shearzone: error: " << e.what() << "\n";
     return kExitBadInput;

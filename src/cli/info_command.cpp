@@ -1,7 +1,10 @@
-// `shearzone info`: what a config will cost before running it.
+// `shearzone info`: what a config will cost before running it; `shearzone
+// info DIR`: where the run in DIR stands.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -13,7 +16,9 @@
 #include "contact/restitution_theory.hpp"
 #include "core/constants.hpp"
 #include "io/config_loader.hpp"
+#include "io/json_io.hpp"
 #include "io/progress.hpp"
+#include "io/run_directory.hpp"
 
 namespace shz::cli {
 
@@ -36,7 +41,72 @@ double estimate_settle_time(const Model& m) {
   return std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
 }
 
+// What to do next, for each state of io::RunStatus.
+std::string next_step(const std::string& state, const std::string& dir, bool has_checkpoint) {
+  if (state == "interrupted" || state == "failed" || state == "died")
+    return has_checkpoint ? "shearzone resume " + dir
+                          : "no checkpoint to resume from: start again with shearzone run CONFIG --out " + dir + " --force";
+  if (state == "not started") return "shearzone run CONFIG --out " + dir;
+  return "";
+}
+
+int run_dir_info(const InfoOptions& o) {
+  namespace fs = std::filesystem;
+  const io::RunStatus st = io::RunDirectory::status(o.config);
+  const io::RunDirectory dir = io::RunDirectory::open(o.config);
+  nlohmann::json res = nlohmann::json::object();
+  if (dir.exists("results.json")) {
+    try {
+      res = io::read_json(dir.path("results.json"));
+    } catch (const std::exception&) {  // st.message says why
+    }
+  }
+  std::vector<fs::path> ckpts;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir.path("checkpoints"), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.rfind("ckpt_", 0) == 0 && it->path().extension() == ".h5") ckpts.push_back(it->path());
+  }
+  std::sort(ckpts.begin(), ckpts.end());
+  const std::string newest = ckpts.empty() ? "" : "checkpoints/" + ckpts.back().filename().string();
+  const std::string digest = res.is_object() ? res.value("final_state_digest", std::string()) : std::string();
+  const std::string next = next_step(st.state, o.config, !newest.empty());
+  if (o.json) {
+    nlohmann::json j = {{"dir", o.config},
+                        {"state", st.state},
+                        {"status", st.recorded.empty() ? nlohmann::json() : nlohmann::json(st.recorded)},
+                        {"status_message", st.message},
+                        {"newest_checkpoint", newest},
+                        {"final_state_digest", digest},
+                        {"next", next}};
+    if (st.lock.state == io::LockProbe::Held)
+      j["locked_by"] = {{"pid", st.lock.holder.pid},
+                        {"host", st.lock.holder.host},
+                        {"command", st.lock.holder.command},
+                        {"since", st.lock.holder.since}};
+    else
+      j["locked_by"] = nullptr;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "run directory: " << o.config << "\n";
+  std::cout << "state: " << st.state;
+  if (st.state == "running") std::cout << " (" << st.lock.holder.describe() << ")";
+  else if (st.state == "died")
+    std::cout << " (no process holds it, yet it recorded no end: killed, crashed, or it could not write results.json)";
+  else if (st.state == "unknown") std::cout << " (cannot tell whether a process holds it: " << st.lock.why << ")";
+  std::cout << "\n";
+  std::cout << "recorded status: " << (st.recorded.empty() ? "(none yet)" : st.recorded);
+  if (!st.message.empty()) std::cout << ": " << st.message;
+  std::cout << "\n";
+  if (!newest.empty()) std::cout << "newest checkpoint: " << newest << "\n";
+  if (!digest.empty()) std::cout << "final_state_digest: " << digest << "\n";
+  if (!next.empty()) std::cout << "next: " << next << "\n";
+  return 0;
+}
+
 int run_info(const InfoOptions& o) {
+  if (!o.config.empty() && std::filesystem::is_directory(o.config)) return run_dir_info(o);
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
   const Model m = build_model(c);
   if (o.threads > 0) omp_set_num_threads(o.threads);
@@ -99,8 +169,9 @@ int run_info(const InfoOptions& o) {
 
 void add_info_command(CLI::App& app, CommandRegistry& reg) {
   auto o = std::make_shared<InfoOptions>();
-  CLI::App* c = app.add_subcommand("info", "counts, time step, cost and wall-time estimate of a config");
-  c->add_option("config", o->config, "TOML config (default: the quick preset)");
+  CLI::App* c = app.add_subcommand("info", "counts, time step, cost and wall-time estimate of a config; "
+                                           "or the state of a run directory");
+  c->add_option("config", o->config, "TOML config (default: the quick preset), or a run directory");
   c->add_option("--set", o->sets, "override a config key");
   c->add_option("--threads,-t", o->threads, "threads for the calibration");
   c->add_flag("--json", o->json, "machine-readable output");

@@ -248,6 +248,8 @@ class Driver {
       if (g_signals.load() > 0) {
         if (progress) progress->finish("interrupted");
         checkpoint("interrupted");
+        dir_.record_status("interrupted", "interrupted by a signal at step " + std::to_string(engine_->steps()) +
+                                              "; resume with: shearzone resume " + dir_.dir());
         std::cerr << "shearzone: interrupted at step " << engine_->steps() << "; checkpoint written. Resume with: "
                   << "shearzone resume " << dir_.dir() << "\n";
         log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
@@ -271,7 +273,8 @@ class Driver {
   }
   int fail(const std::string& s) {
     std::cerr << "shearzone: error: " << s << "\n";
-    dir_.log("error: " + s);
+    dir_.try_log("error: " + s);
+    last_error_ = s;
     return kExitFailure;
   }
 
@@ -309,7 +312,10 @@ class Driver {
        << g.rotating << " rotating + " << g.still << " still floor particles";
     log(os.str());
     if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
-    out_.merge_results(prep_results());
+    nlohmann::json prep = prep_results();
+    prep["status"] = "running";  // results.json appears here (docs/running.md, "Status")
+    prep["status_message"] = "";
+    out_.merge_results(prep);
     checkpoint("end of preparation");
   }
 
@@ -376,6 +382,8 @@ class Driver {
     j["threads"] = threads_;
     j["final_state_digest"] = engine_->digest();
     j["source_version"] = io::source_version();  // of the build that finished the run (log.txt: every session's)
+    j["status"] = "finished";
+    j["status_message"] = "";
     out_.finish(*engine_, lambda_at(shear_steps), j);
     std::ostringstream os;
     os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "
@@ -386,6 +394,8 @@ class Driver {
 
  public:
   void set_wall_before() { wall_before_ = st_.wall_seconds; }
+  // Why loop() returned kExitFailure.
+  const std::string& last_error() const { return last_error_; }
 
  private:
   Model m_;
@@ -396,13 +406,41 @@ class Driver {
   DriverState st_;
   int threads_ = 1;
   double session_start_ = 0, last_checkpoint_ = 0, wall_before_ = 0;
+  std::string last_error_;
 };
+
+// A session that fails after taking the directory records why in log.txt and
+// as status "failed" in results.json. On a full disk these writes may fail
+// too; they must not hide the error itself, which main() reports.
+void record_failure(const io::RunDirectory& dir, const std::string& why, bool log_it) noexcept {
+  if (log_it) dir.try_log("error: " + why);
+  try {
+    dir.record_status("failed", why);
+  } catch (const std::exception& e) {
+    std::cerr << "shearzone: warning: could not record status \"failed\" in results.json: " << e.what() << "\n";
+  }
+}
+
+// Runs the session `body`, which returns the exit code (and why, on
+// kExitFailure, already logged), and records a failure.
+template <class Body>
+int recording_failure(const io::RunDirectory& dir, Body&& body) {
+  try {
+    std::string why;
+    const int rc = body(why);
+    if (rc == kExitFailure) record_failure(dir, why, false);
+    return rc;
+  } catch (const std::exception& e) {
+    record_failure(dir, e.what(), true);
+    throw;
+  }
+}
 
 }  // namespace
 
-int run_simulation(const SimConfig& config, const RunRequest& req) {
-  Model m = build_model(config);  // throws before anything is written
-  io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
+namespace {
+// A fresh run's session, once its directory is taken.
+int fresh_session(Model m, const io::RunDirectory& dir, const SimConfig& config, const RunRequest& req, std::string& why) {
   dir.log(std::string("shearzone run (source ") + io::source_version() + "); config from " + config.source);
   {
     // The cost up front, from a short timing run on this machine (shearzone info has the details).
@@ -418,15 +456,25 @@ int run_simulation(const SimConfig& config, const RunRequest& req) {
     if (!req.quiet) std::cerr << "shearzone: " << os.str() << "\n";
   }
   write_resolved_config(dir, config);
-  Driver d(std::move(m), std::move(dir), req);
+  Driver d(std::move(m), dir, req);
   d.start_fresh();
-  return d.loop();
+  const int rc = d.loop();
+  why = d.last_error();
+  return rc;
+}
+}  // namespace
+
+int run_simulation(const SimConfig& config, const RunRequest& req) {
+  Model m = build_model(config);  // throws before anything is written
+  io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
+  return recording_failure(dir, [&](std::string& why) { return fresh_session(std::move(m), dir, config, req, why); });
 }
 
 int resume_simulation(const std::string& path, const std::vector<std::string>& overrides, const RunRequest& req) {
   io::RunDirectory dir = io::RunDirectory::open(path);
   const std::string cfg_path = dir.path("config.toml");
   if (!fs::exists(cfg_path)) throw std::runtime_error("'" + path + "' holds no config.toml: not a shearzone run");
+  dir = io::RunDirectory::open_for_writing(path, "shearzone resume");
   const SimConfig stored = io::load_config_file(cfg_path);
   const SimConfig wanted = io::load_config_file(cfg_path, overrides);
   for (const std::string& k : io::config_differences(stored, wanted)) {
@@ -439,9 +487,14 @@ int resume_simulation(const std::string& path, const std::vector<std::string>& o
   Driver d(std::move(m), dir, req);
   if (!d.start_from_checkpoint()) throw std::runtime_error("no usable checkpoint in '" + path + "/checkpoints'");
   d.set_wall_before();
-  if (!overrides.empty()) write_resolved_config(dir, wanted);
-  dir.log(std::string("shearzone resume (source ") + io::source_version() + ")");
-  return d.loop();
+  return recording_failure(dir, [&](std::string& why) {
+    if (!overrides.empty()) write_resolved_config(dir, wanted);
+    dir.log(std::string("shearzone resume (source ") + io::source_version() + ")");
+    if (dir.exists("results.json")) dir.record_status("running", "");
+    const int rc = d.loop();
+    why = d.last_error();
+    return rc;
+  });
 }
 
 }  // namespace shz::cli

@@ -7,9 +7,13 @@
 // then writes a checkpoint and exits 130 (a second Ctrl-C is forwarded too and
 // stops them at once, as for `run`). A child whose parent dies gets SIGTERM
 // (PR_SET_PDEATHSIG). A lock file per case keeps two studies on the same
-// directory from running the same case.
+// directory from running the same case: the process that runs a case holds
+// STUDY_DIR/locks/NAME.lock, and the case's run process holds the case
+// directory's own lock (io/run_directory.hpp), so neither two studies nor a
+// study and a hand-started run or resume write one case at once. A case is
+// planned again once its lock is held: another process may have finished it
+// in the meantime.
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,7 +34,9 @@
 #include "cli/simulation.hpp"
 #include "cli/study.hpp"
 #include "io/config_loader.hpp"
+#include "io/file_lock.hpp"
 #include "io/progress.hpp"
+#include "io/run_directory.hpp"
 #include "io/runtime_env.hpp"
 
 extern char** environ;
@@ -77,30 +83,59 @@ std::string timestamp() {
   return b;
 }
 
+// A study file that cannot be written is reported once, not for every line;
+// the study goes on (the cases' own outputs are checked by their runs).
+void warn_study_file(const std::string& path, int err) {
+  static bool warned = false;
+  if (warned) return;
+  warned = true;
+  std::fprintf(stderr, "study: warning: cannot write '%s': %s\n", path.c_str(), std::strerror(err));
+}
+
 // STUDY_DIR/study.log: one line per event, appended by every process of the
 // study (local scheduler, array tasks, collect).
 void study_log(const StudySpec& s, const std::string& line) {
   std::error_code ec;
   fs::create_directories(s.out, ec);
-  std::ofstream f(s.out + "/study.log", std::ios::app);
-  if (f) f << timestamp() << " " << line << "\n";
+  const std::string path = s.out + "/study.log";
+  errno = 0;
+  std::ofstream f(path, std::ios::app);
+  if (f) f << timestamp() << " " << line << "\n" << std::flush;
+  if (!f) warn_study_file(path, errno ? errno : EIO);
 }
 
-// Exclusive lock on STUDY_DIR/locks/NAME.lock. Returns the fd (>= 0), -2 if
-// another process holds it, -1 if locking is not possible here (then the
-// study proceeds without).
-int lock_case(const StudySpec& s, const StudyCase& c) {
+// Exclusive lock on STUDY_DIR/locks/NAME.lock, held while this process runs
+// the case. `busy`: another process holds it (`holder` says which). Where the
+// filesystem cannot lock, the study warns and proceeds without.
+struct CaseLock {
+  std::shared_ptr<io::FileLock> lock;
+  bool busy = false;
+  io::LockHolder holder;
+};
+CaseLock lock_case(const StudySpec& s, const StudyCase& c) {
   std::error_code ec;
   fs::create_directories(s.out + "/locks", ec);
   const std::string path = s.out + "/locks/" + c.name + ".lock";
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) return -1;
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    const int e = errno;
-    ::close(fd);
-    return e == EWOULDBLOCK ? -2 : -1;
+  CaseLock r;
+  try {
+    r.lock = std::make_shared<io::FileLock>(io::FileLock::acquire(path, "shearzone study, case " + c.name));
+    if (!r.lock->held())
+      std::fprintf(stderr, "study: warning: cannot lock '%s' (%s): nothing stops another study from running %s too\n",
+                   path.c_str(), r.lock->unsupported().c_str(), c.name.c_str());
+  } catch (const io::LockBusy& e) {
+    r.busy = true;
+    r.holder = e.holder;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "study: warning: %s: nothing stops another study from running %s too\n", e.what(),
+                 c.name.c_str());
   }
-  return fd;
+  return r;
+}
+
+// Who holds the case directory's own lock (a run or resume started by hand,
+// or the child of another study), if anyone.
+io::LockProbe case_dir_lock(const StudySpec& s, const StudyCase& c) {
+  return io::FileLock::probe(case_dir(s, c) + "/" + io::RunDirectory::kLockFile);
 }
 
 // Fraction of the shear phase done, from the newest "[shear] ... lambda a/b"
@@ -138,7 +173,7 @@ std::string last_lines(const std::string& path, int n) {
 
 struct Child {
   pid_t pid = -1;
-  int lock_fd = -1;
+  std::shared_ptr<io::FileLock> lock;
   std::size_t k = 0;  // index into the case list
   double t_start = 0;
   double f0 = 0, f = 0;
@@ -368,28 +403,49 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
     while (!stopping && running.size() < static_cast<std::size_t>(jobs) && next < todo.size()) {
       const std::size_t k = todo[next++];
       const StudyCase& c = cases[k];
-      const int lock = lock_case(s, c);
-      if (lock == -2) {
-        prog.event("study: " + c.name + " is being run by another process (lock held): skipped");
+      CaseLock lock = lock_case(s, c);
+      io::LockProbe dir_lock;
+      if (!lock.busy) dir_lock = case_dir_lock(s, c);
+      if (lock.busy || dir_lock.state == io::LockProbe::Held) {
+        prog.event("study: " + c.name + " is being run by " + (lock.busy ? lock.holder : dir_lock.holder).describe() +
+                   ": skipped");
         cost_done += cost[k];
         ++busy;
+        continue;
+      }
+      // Planned again under the lock: another process may have run the case
+      // since this study looked at it.
+      try {
+        plans[k] = plan_case(s, c, o.restart_stale);
+      } catch (const std::exception& e) {
+        ++failed;
+        failed_names.push_back(c.name);
+        cost_done += cost[k];
+        prog.event("study: FAILED " + c.name + ": " + e.what());
+        continue;
+      }
+      if (plans[k].action == CasePlan::Skip) {
+        ++finished;
+        cost_done += cost[k];
+        prog.event("study: " + c.name + " was finished by another process meanwhile; " + status());
         continue;
       }
       const std::string dir = case_dir(s, c);
       const auto args = child_args(s, c, plans[k], threads);
       const std::string log = s.out + "/logs/" + c.name + ".log";
       {
+        errno = 0;
         std::ofstream lf(log, std::ios::app);
-        lf << "==== " << timestamp() << " study case " << c.index << ": " << shell_line(exe, args) << "\n";
+        lf << "==== " << timestamp() << " study case " << c.index << ": " << shell_line(exe, args) << "\n" << std::flush;
+        if (!lf) warn_study_file(log, errno ? errno : EIO);
       }
       Child ch;
       ch.k = k;
-      ch.lock_fd = lock;
+      ch.lock = lock.lock;
       ch.t_start = now_s();
       ch.f0 = ch.f = plans[k].action == CasePlan::Resume ? shear_fraction(dir) : 0.0;
       ch.pid = spawn(exe, args, env, log);
       if (ch.pid < 0) {
-        if (lock >= 0) ::close(lock);
         ++failed;
         failed_names.push_back(c.name);
         cost_done += cost[k];
@@ -426,12 +482,19 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
       }
       Child ch = running[i];
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-      if (ch.lock_fd >= 0) ::close(ch.lock_fd);
+      ch.lock.reset();
       const StudyCase& c = cases[ch.k];
       const int code = r < 0 ? kExitFailure : WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       const std::string dur = io::format_duration(now_s() - ch.t_start);
       const bool done = code == 0 && case_state(case_dir(s, c)) == CaseState::Finished;
-      if (done) {
+      // Exit 2 with the case directory held by someone else: the child found
+      // it taken between the check above and its start.
+      const io::LockProbe taken = code == kExitBadInput ? case_dir_lock(s, c) : io::LockProbe{};
+      if (taken.state == io::LockProbe::Held) {
+        cost_done += cost[ch.k];
+        ++busy;
+        prog.event("study: " + c.name + " is being run by " + taken.holder.describe() + ": skipped");
+      } else if (done) {
         ++finished;
         cost_done += cost[ch.k];
         session_done += cost[ch.k] * (1.0 - ch.f0);
@@ -495,10 +558,10 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   }
   if (threads <= 0) threads = s.threads;
   fs::create_directories(s.out + "/cases");
-  const int lock = lock_case(s, c);
-  if (lock == -2) {
-    std::fprintf(stderr, "study: case %d (%s) is being run by another process (lock held); nothing to do\n", index,
-                 c.name.c_str());
+  const CaseLock lock = lock_case(s, c);
+  if (lock.busy) {
+    std::fprintf(stderr, "study: case %d (%s) is being run by %s; nothing to do\n", index, c.name.c_str(),
+                 lock.holder.describe().c_str());
     return kExitOk;
   }
   const CasePlan p = plan_case(s, c, restart_stale);
@@ -515,14 +578,18 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   study_log(s, std::string(what) + " case " + std::to_string(index) + " " + c.name + job);
   RunRequest req{dir, threads, p.action == CasePlan::Fresh, false};
   int rc;
-  if (p.action == CasePlan::Resume) {
-    rc = resume_simulation(dir, p.resume_sets, req);
-  } else {
-    SimConfig cfg = io::load_config_file(s.base_path, c.overrides);
-    rc = run_simulation(cfg, req);
+  try {
+    if (p.action == CasePlan::Resume) {
+      rc = resume_simulation(dir, p.resume_sets, req);
+    } else {
+      SimConfig cfg = io::load_config_file(s.base_path, c.overrides);
+      rc = run_simulation(cfg, req);
+    }
+  } catch (const io::LockBusy& e) {  // a run or resume started by hand on the case directory
+    std::fprintf(stderr, "study: case %d (%s): %s; nothing to do\n", index, c.name.c_str(), e.what());
+    return kExitOk;
   }
   study_log(s, "case " + std::to_string(index) + " " + c.name + " exit " + std::to_string(rc) + job);
-  if (lock >= 0) ::close(lock);
   return rc;
 }
 

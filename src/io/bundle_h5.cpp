@@ -1,10 +1,12 @@
 #include "io/bundle_h5.hpp"
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <string_view>
 #include <filesystem>
 #include <mutex>
 #include <new>
@@ -53,13 +55,26 @@ class Handle {
   Closer close_ = nullptr;
 };
 
+// The most specific entry of HDF5's error stack (what the failing call
+// reported, e.g. "truncated file: eof = ..."), or "" if the stack is empty.
+herr_t innermost_error(unsigned n, const H5E_error2_t* e, void* data) {
+  if (n == 0 && e && e->desc) *static_cast<std::string*>(data) = e->desc;
+  return 0;
+}
+std::string h5_error_detail() {
+  std::string s;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_error, &s);
+  return s;
+}
+
 // Reading and writing share the HDF5 plumbing but fail differently: a write
 // failure is an I/O error, a read failure means the file cannot be trusted.
 template <class Err>
 struct Checker {
   std::string path;
   [[noreturn]] void fail(const std::string& why) const {
-    throw Err("HDF5 bundle '" + path + "': " + why);
+    const std::string detail = h5_error_detail();
+    throw Err("HDF5 bundle '" + path + "': " + why + (detail.empty() ? "" : " (HDF5: " + detail + ")"));
   }
   hid_t operator()(hid_t id, const std::string& what) const {
     if (id < 0) fail(what + " failed");
@@ -123,9 +138,68 @@ void write_string_attr(hid_t obj, const std::string& key, const std::string& val
   if (H5Awrite(attr.get(), type.get(), buf.data()) < 0) ck.fail("writing attribute '" + key + "'");
 }
 
-Handle make_fapl(bool for_write) {
+// The buffer of a file HDF5 builds in memory (the core driver without a
+// backing store), taken over when the file is closed: only then does it hold
+// the final image. (H5Fget_file_image on the open file gives, for the 1.8
+// format in HDF5 1.10, a superblock whose checksum no longer matches.)
+struct MemoryImage {
+  void* buffer = nullptr;  // the closed file's image, owned
+  std::size_t allocated = 0;
+  MemoryImage() = default;
+  MemoryImage(const MemoryImage&) = delete;
+  MemoryImage& operator=(const MemoryImage&) = delete;
+  ~MemoryImage() { std::free(buffer); }
+};
+
+void* image_malloc(std::size_t n, H5FD_file_image_op_t, void* u) {
+  static_cast<MemoryImage*>(u)->allocated = n;
+  return std::malloc(n);
+}
+void* image_memcpy(void* dst, const void* src, std::size_t n, H5FD_file_image_op_t, void*) {
+  return std::memcpy(dst, src, n);
+}
+void* image_realloc(void* p, std::size_t n, H5FD_file_image_op_t, void* u) {
+  void* q = std::realloc(p, n);
+  if (q) static_cast<MemoryImage*>(u)->allocated = n;
+  return q;
+}
+// H5Fcreate first opens the name without truncating, to compare it with the
+// files already open: that probe's buffer is closed first, the file's last.
+herr_t image_free(void* p, H5FD_file_image_op_t op, void* u) {
+  auto* img = static_cast<MemoryImage*>(u);
+  if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && p) std::swap(p, img->buffer);
+  std::free(p);
+  return 0;
+}
+void* image_udata_copy(void* u) { return u; }
+herr_t image_udata_free(void*) { return 0; }
+
+// The file's length: the end-of-file address of its version 2 superblock
+// (HDF5 file format spec, "Superblock"; the 1.8 format always writes that
+// version). The driver's buffer is longer, by up to one growth step.
+std::size_t image_length(const MemoryImage& img, const Checker<std::runtime_error>& ck) {
+  const auto* b = static_cast<const unsigned char*>(img.buffer);
+  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  constexpr std::size_t kOffsets = 8, kEofAt = 12 + 2 * kOffsets;
+  if (!b || img.allocated < kEofAt + kOffsets || std::memcmp(b, sig, 8) != 0 || (b[8] != 2 && b[8] != 3) ||
+      b[9] != kOffsets)
+    ck.fail("the file built in memory has no version 2 superblock");
+  std::uint64_t eof = 0;
+  for (std::size_t i = 0; i < kOffsets; ++i) eof |= std::uint64_t(b[kEofAt + i]) << (8 * i);
+  if (eof == 0 || eof > img.allocated) ck.fail("the file built in memory has a bad end-of-file address");
+  return static_cast<std::size_t>(eof);
+}
+
+// `image`: the file is built in memory, in steps of `core_bytes`.
+Handle make_fapl(bool for_write, MemoryImage* image = nullptr, std::size_t core_bytes = 0) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   if (!fapl.valid()) return fapl;
+  if (image) {
+    H5FD_file_image_callbacks_t cb = {image_malloc, image_memcpy,     image_realloc, image_free,
+                                      image_udata_copy, image_udata_free, image};
+    if (H5Pset_fapl_core(fapl.get(), core_bytes, 0) < 0 || H5Pset_file_image_callbacks(fapl.get(), &cb) < 0)
+      return Handle();
+  }
   // STRONG: closing the file closes everything in it, so nothing can keep
   // the temp file open past the rename.
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
@@ -140,7 +214,12 @@ Handle make_fapl(bool for_write) {
   return fapl;
 }
 
-void write_unlocked(const std::string& path, const std::string& tmp, const DataBundle& b) {
+// Builds the file in memory, into `img`. HDF5 never writes to disk here: a
+// failed H5Fclose on a full disk left the library with a file it crashed on
+// at exit, and its errors did not carry the OS reason. The bytes go to disk
+// through write_file_atomic, which checks every call.
+void image_unlocked(const std::string& path, const DataBundle& b, MemoryImage& img) {
+  H5Eclear2(H5E_DEFAULT);
   const Checker<std::runtime_error> ck{path};
   const auto entries = sorted_entries(b);
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -161,10 +240,14 @@ void write_unlocked(const std::string& path, const std::string& tmp, const DataB
   for (const auto& [k, v] : b.attrs)
     if (k.empty()) ck.fail("empty attribute key");
 
-  Handle fapl = make_fapl(true);
+  std::size_t data_bytes = 0;
+  for (const auto& e : entries) data_bytes += e.count * e.elem_size;
+  // Room for the data plus the metadata, so the image rarely grows.
+  Handle fapl = make_fapl(true, &img, data_bytes + data_bytes / 16 + (std::size_t(64) << 10));
   ck(fapl.get(), "file access properties");
-  Handle file(ck(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
-                 "creating '" + tmp + "'"),
+  // A name no file has, so that the probe above does not read an old one.
+  const std::string mem_name = path + ".in-memory";
+  Handle file(ck(H5Fcreate(mem_name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "creating the file in memory"),
               H5Fclose);
   Handle lcpl(ck(H5Pcreate(H5P_LINK_CREATE), "link properties"), H5Pclose);
   if (H5Pset_create_intermediate_group(lcpl.get(), 1) < 0) ck.fail("link properties");
@@ -186,7 +269,7 @@ void write_unlocked(const std::string& path, const std::string& tmp, const DataB
   for (const auto& [k, v] : b.attrs) write_string_attr(root.get(), k, v, ck);
   write_string_attr(root.get(), kChecksumAttr, bundle_checksum(b), ck);
   root.reset();
-  if (file.close() < 0) ck.fail("closing '" + tmp + "'");
+  if (file.close() < 0) ck.fail("closing the file in memory");
 }
 
 // ----------------------------------------------------------------- reading
@@ -294,6 +377,7 @@ herr_t visit_attr(hid_t obj, const char* name, const H5A_info_t*, void* data) {
 }
 
 DataBundle read_unlocked(const std::string& path, bool verify) {
+  H5Eclear2(H5E_DEFAULT);
   const Checker<BundleCorrupt> ck{path};
   std::error_code ec;
   const auto fsize = std::filesystem::file_size(path, ec);
@@ -309,13 +393,18 @@ DataBundle read_unlocked(const std::string& path, bool verify) {
 
   DataBundle out;
   ReadState st{&out, fsize, {}};
-  if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, visit_link, &st) < 0)
+  // A visitor's own message says more than the stack of the iteration it ended.
+  if (H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_INC, visit_link, &st) < 0) {
+    if (!st.error.empty()) H5Eclear2(H5E_DEFAULT);
     ck.fail(st.error.empty() ? std::string("walking the file failed") : st.error);
+  }
   Handle root(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose);
   if (!root.valid()) ck.fail("cannot open root group");
   hsize_t idx = 0;
-  if (H5Aiterate2(root.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, visit_attr, &st) < 0)
+  if (H5Aiterate2(root.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, visit_attr, &st) < 0) {
+    if (!st.error.empty()) H5Eclear2(H5E_DEFAULT);
     ck.fail(st.error.empty() ? std::string("reading attributes failed") : st.error);
+  }
   root.reset();
   if (file.close() < 0) ck.fail("closing failed");
 
@@ -356,18 +445,14 @@ std::string bundle_checksum(const DataBundle& b) {
 }
 
 void write_bundle_h5(const std::string& path, const DataBundle& b) {
-  const std::string tmp = atomic_temp_path(path);
-  // The rename stays under the lock too: two threads writing the same path
-  // share one temp name.
+  // The file write stays under the lock too: two threads writing the same
+  // path share one temp name.
   std::lock_guard<std::mutex> lock(h5_mutex());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  try {
-    write_unlocked(path, tmp, b);
-  } catch (...) {
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  commit_atomic(tmp, path);
+  MemoryImage img;
+  image_unlocked(path, b, img);
+  const std::size_t n = image_length(img, Checker<std::runtime_error>{path});
+  write_file_atomic(path, std::string_view(static_cast<const char*>(img.buffer), n));
 }
 
 DataBundle read_bundle_h5(const std::string& path, bool verify) {

@@ -25,8 +25,9 @@ class BundleCorrupt : public std::runtime_error {
 // NUL, value length as uint64, value bytes).
 std::string bundle_checksum(const DataBundle& b);
 
-// Writes `b` atomically (HDF5 writes a temp file that is then fsynced and
-// renamed over `path`). Entry names must be non-empty '/'-separated paths
+// Writes `b` atomically: HDF5 builds the file in memory, write_file_atomic
+// puts it on disk (temp file, fsync, rename), so a failure there names the
+// file and the OS reason and leaves an existing `path` as it was. Entry names must be non-empty '/'-separated paths
 // without empty, "." or ".." components, unique across the three kinds, and
 // no name may be a group of another (both "a" and "a/b"); "checksum" is a
 // reserved attribute key. Throws std::runtime_error naming the path and the

@@ -23,7 +23,7 @@ std::string join_header(const std::vector<std::string>& cols) {
   return h;
 }
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() { return errno ? std::strerror(errno) : "write failed (the OS gave no reason)"; }
 
 std::string read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -109,6 +109,13 @@ void CsvWriter::row(const std::vector<double>& values) {
     line += b;
   }
   line += '\n';
+  const InjectedFault fault = injected_fault(path_);
+  if (fault.error) {  // as a full disk would: half a row lands, then the error
+    std::fwrite(line.data(), 1, line.size() / 2, f_);
+    std::fflush(f_);
+    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(fault.error));
+  }
+  errno = 0;
   if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0)
     throw std::runtime_error("cannot write '" + path_ + "': " + errno_text());
 }
