@@ -113,6 +113,13 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+# Five SIGKILLs and resumes, then bit-identity (issue 31), at its small size;
+# the full one (lambda 10) is the documented command in docs/running.md.
+# "Slow": the ASan suite skips it.
+add_test(NAME scripts.soak_resume_Slow_small
+         COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/scripts/soak_resume.py
+                 --binary $<TARGET_FILE:shearzone> --small)
+set_tests_properties(scripts.soak_resume_Slow_small PROPERTIES TIMEOUT 600)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

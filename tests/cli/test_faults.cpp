@@ -83,6 +83,12 @@ bool names_checkpoint(const std::string& out, const std::string& dir, const std:
   return k != std::string::npos && out.compare(k + head.size() + 12, tail.size(), tail) == 0;
 }
 
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto k = text.find(what); k != std::string::npos; k = text.find(what, k + 1)) ++n;
+  return n;
+}
+
 // ------------------------------------------------------ a full tmpfs
 
 TEST(FaultsSlow, FirstCheckpointOnASmallTmpfsFailsCleanly) {
@@ -252,13 +258,8 @@ TEST(LocksSlow, OthersAreRefusedWhileARunHoldsItsDirectoryAndTheKernelReleasesIt
   if (code == 0) GTEST_SKIP() << "the run finished before the signal";
   EXPECT_EQ(code, 130) << read_file(log);
   const std::string text = read_file(dir + "/log.txt");
-  auto count = [&](const std::string& what) {
-    std::size_t n = 0;
-    for (auto k = text.find(what); k != std::string::npos; k = text.find(what, k + 1)) ++n;
-    return n;
-  };
-  EXPECT_EQ(count("shearzone run (source"), 1u);  // the refused ones wrote nothing
-  EXPECT_EQ(count("shearzone resume (source"), 0u);
+  EXPECT_EQ(count_of(text, "shearzone run (source"), 1u);  // the refused ones wrote nothing
+  EXPECT_EQ(count_of(text, "shearzone resume (source"), 0u);
   const json inter = json::parse(run_cli("info " + dir + " --json").out);
   EXPECT_EQ(inter["state"], "interrupted");
   EXPECT_EQ(inter["locked_by"], nullptr);
@@ -285,12 +286,6 @@ std::string two_case_study(const std::string& dir) {
                    << "/study\"\nX = [0]\nseeds = [5, 6]\nset = [\"run.lambda_end=0.3\", "
                       "\"analysis.lambda_window=[0.1, 0.3]\"]\n";
   return p;
-}
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto k = text.find(what); k != std::string::npos; k = text.find(what, k + 1)) ++n;
-  return n;
 }
 
 // Two studies on one study directory, started together: every case is run
