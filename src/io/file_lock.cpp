@@ -118,10 +118,10 @@ FileLock FileLock::acquire(const std::string& path, const std::string& command) 
     throw std::runtime_error("cannot stat lock file '" + path + "': " + os_error(e));
   }
   const FileKey key{st.st_dev, st.st_ino};
-  // A few tries over half a second: probe() takes the lock shared for an
-  // instant, and must not make a starting process give up.
+  // A few tries over a tenth of a second: probe() takes the lock shared for
+  // an instant, and must not make a starting process give up.
   int err = 0;
-  for (int attempt = 0; attempt < 10; ++attempt) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
     if (auto mine = held_here(key)) {
       ::close(fd);
       l.held_ = std::move(mine);
@@ -134,7 +134,7 @@ FileLock FileLock::acquire(const std::string& path, const std::string& command) 
     err = errno;
     if (err == EINTR) continue;
     if (err != EWOULDBLOCK) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (err == EWOULDBLOCK) {
     LockHolder h = read_holder(fd);
