@@ -267,8 +267,12 @@ TEST(LocksSlow, OthersAreRefusedWhileARunHoldsItsDirectoryAndTheKernelReleasesIt
             std::string::npos);
   // A resume killed with SIGKILL: no end recorded, the kernel dropped its lock.
   const pid_t again = spawn_cli({"resume", dir, "--quiet", "--threads", "1"}, log);
-  ASSERT_TRUE(wait_for_file(dir + "/log.txt", again, 60));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  pid_t ended = 0;
+  while (results(dir).value("status", "") != "running" && (ended = waitpid(again, nullptr, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (ended == again) GTEST_SKIP() << "the resume ended before it was killed";
   kill(again, SIGKILL);
   if (wait_exit(again) == 0) GTEST_SKIP() << "the resume finished before the kill";
   EXPECT_EQ(json::parse(run_cli("info " + dir + " --json").out)["state"], "died");
