@@ -122,6 +122,13 @@ add_test(NAME bench.compare_targets
 add_test(NAME scripts.protocol_report
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/scripts/test_protocol_report.py)
 set_tests_properties(scripts.protocol_report PROPERTIES TIMEOUT 600)
+# Five SIGKILLs and resumes, then bit-identity (issue 31), at its small size;
+# the full one (lambda 10) is the documented command in docs/running.md.
+# "Slow": the ASan suite skips it.
+add_test(NAME scripts.soak_resume_Slow_small
+         COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/scripts/soak_resume.py
+                 --binary $<TARGET_FILE:shearzone> --small)
+set_tests_properties(scripts.soak_resume_Slow_small PROPERTIES TIMEOUT 600)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
