@@ -25,6 +25,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
+#include "io/run_directory.hpp"
 
 #ifndef SHZ_SOURCE_DIR
 #define SHZ_SOURCE_DIR "."
@@ -220,7 +221,7 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
   json jcases = json::array();
   std::string csv = "index,name,case,X,seed";
   for (const auto& ax : s.sweeps) (csv += ',') += csv_field(ax.label);
-  csv += ",status,same_as";
+  csv += ",status,run_status,same_as";
   for (const auto& c : numeric_columns()) csv += std::string(",") + c.header;
   csv += ",final_state_digest\n";
   std::string timing =
@@ -254,7 +255,10 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       (csv += ',') += csv_field(join(v, " "));
       jsweep[s.sweeps[a].label] = v;
     }
-    csv += std::string(",") + state_name(d.state) + "," + csv_field(same_as);
+    // What the run itself recorded, with its lock (docs/running.md, "Status"):
+    // running, finished, interrupted, failed, died, not started.
+    const std::string run_status = io::RunDirectory::status(d.dir).state;
+    csv += std::string(",") + state_name(d.state) + "," + csv_field(run_status) + "," + csv_field(same_as);
     for (const auto& col : numeric_columns()) (csv += ',') += csv_num((col.optional ? quiet : r).num(col.path));
     const std::string digest = fin && d.have ? r.str("final_state_digest") : "";
     (csv += ',') += digest + "\n";
@@ -268,6 +272,7 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
         {"seed", seed},
         {"sweep", jsweep},
         {"status", state_name(d.state)},
+        {"run_status", run_status},
         {"same_as", same_as.empty() ? json(nullptr) : json(same_as)},
         {"dir", d.dir},  // made relative to each destination below
         {"particles", {{"A", v("particles.A")}, {"B", v("particles.B")}}},
