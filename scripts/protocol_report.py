@@ -670,13 +670,53 @@ class Archive:
         c = self.study.get("cases") or sorted({k[0] for k in self.ensemble})
         return [x for x in c if isinstance(x, str)]
 
+    def realisation_sd(self, q):
+        """The realisation spread sigma_R of quantity q that a single run's block
+        error cannot see, from the real case's points with several seeds
+        (random-effects model, pooled over X by degrees of freedom):
+        sigma_R^2 = sum_X (n_X - 1) (s_X^2 - mean_j e_j^2) / sum_X (n_X - 1),
+        s_X the seeds' sample standard deviation and e_j their block errors;
+        0 when the seeds scatter no more than their block errors say; NaN
+        without a point of two seeds or more."""
+        if not hasattr(self, "_floor"):
+            self._floor = {}
+        if q not in self._floor:
+            vk, bk, fk = ENSEMBLE_Q[q]
+            num = den = 0.0
+            for X in {r.X for r in self.runs("real")}:
+                pairs = [r.value(vk, (bk, fk)) for r in self.runs("real", X)]
+                pairs = [(v, e) for v, e in pairs if isfin(v, e)]
+                if len(pairs) < 2:
+                    continue
+                v = np.array([p[0] for p in pairs])
+                e = np.array([p[1] for p in pairs])
+                num += (len(v) - 1) * (np.var(v, ddof=1) - np.mean(e * e))
+                den += len(v) - 1
+            self._floor[q] = math.sqrt(max(0.0, num / den)) if den > 0 else NAN
+            # Until this archive has seeds of its own, a sibling's (the same
+            # wedge through another window) stands in.
+            fb = getattr(self, "floor_fallback", None)
+            if not isfin(self._floor[q]) and fb is not None:
+                self._floor[q] = fb.realisation_sd(q)
+                self.floor_note = "the realisation spread of %s" % fb.label
+        return self._floor[q]
+
     def ens(self, case, X, q):
-        """(mean, err) of the ensemble of (case, X) for quantity q."""
+        """(mean, err) of the ensemble of (case, X) for quantity q. A point of
+        one run adds the realisation spread of the real case's seeds
+        (realisation_sd) to its block error in quadrature, so that its error
+        bar covers what a second seed would show."""
         e = self.ensemble.get((case, xkey(X)))
         if not e:
             return NAN, NAN
         d = e.get(q) or {}
-        return fnum(d.get("mean")), fnum(d.get("err"))
+        m, err = fnum(d.get("mean")), fnum(d.get("err"))
+        runs = d.get("runs", e.get("runs"))
+        if runs == 1 and q in ENSEMBLE_Q and ENSEMBLE_Q[q][1] is not None:
+            floor = self.realisation_sd(q)
+            if isfin(floor, err):
+                err = math.sqrt(err * err + floor * floor)
+        return m, err
 
     def ens_runs(self, case, X):
         e = self.ensemble.get((case, xkey(X))) or {}
@@ -698,7 +738,23 @@ class Archive:
         return r[0] if r else None
 
     def fit(self, case):
+        """The mu(X) fit of a case. study --collect's fit (study_fits.csv) when
+        every point has several seeds; else refitted here with ens() errors,
+        i.e. with the realisation spread added to the single-run points, so
+        that the coefficients' errors include it."""
         f = self.fits.get(case)
+        xs = [X for X in self.xs() if (case, X) in self.ensemble]
+        single = [X for X in xs if self.ens_runs(case, X) == 1]
+        if single and isfin(self.realisation_sd("mu")):
+            quad = case not in MU_FIXED
+            pts = [(X,) + self.ens(case, X, "mu") for X in xs]
+            pts = [p for p in pts if isfin(p[1], p[2])]
+            r = weighted_line_fit([p[0] ** 2 if quad else p[0] for p in pts], [p[1] for p in pts],
+                                  [p[2] for p in pts])
+            f = {"case": case, "model": "mu = mu_0 + a X^2" if quad else "mu = mu_0 + a X", "ok": r["ok"],
+                 "mu_0": r["c0"], "mu_0_err": r["c0_err"], "a": r["c1"], "a_err": r["c1_err"], "chi2": r["chi2"],
+                 "dof": r["dof"], "n_points": r["n"], "weighted": True,
+                 "note": "refitted with the realisation spread on %d single-run point(s)" % len(single)}
         return f if f and f.get("ok") and isfin(f.get("mu_0"), f.get("a")) else None
 
 
@@ -1697,7 +1753,12 @@ def section_claims(A, st):
     out = ["### Claims (SPEC §8)", "",
            "Verdicts: a paper number agrees if within 2 errors, disagrees if more than 3 errors away, "
            "else not resolved; a trend's sign needs 2σ. Errors: the ensemble err of study_results.json "
-           "(seeds pooled: max of the propagated block errors and the run scatter).", "",
+           "(seeds pooled: max of the propagated block errors and the run scatter); a point of one run "
+           "adds in quadrature the realisation spread σ_R that its blocks cannot see, measured on the "
+           "real case's seeds (%s): W %s, R_c %s, μ %s, z_A − z_B %s, r_A − r_B %s."
+           % (getattr(A, "floor_note", "this study's"), f_mm(A.realisation_sd("W")) + " mm",
+              f_mm(A.realisation_sd("R_c")) + " mm", f_mu(A.realisation_sd("mu")),
+              f_mm(A.realisation_sd("z_A_minus_z_B")) + " mm", f_mm(A.realisation_sd("r_A_minus_r_B")) + " mm"), "",
            md_table(["paper claim", "paper", "shearzone ± error", "agrees within error"], rows), ""]
     # steady detail
     xs = A.xs()
@@ -1941,6 +2002,8 @@ def main(argv=None):
     parent = os.path.dirname(os.path.abspath(args.archive.rstrip("/")))
     F = Archive.load(os.path.join(parent, "protocol-full"), "full-cell")
     W40 = Archive.load(os.path.join(parent, "protocol-wedge40"), "wedge, lambda 25-40")
+    if W40 is not None:
+        A.floor_fallback = W40
     R = Archive.load(os.path.join(parent, "protocol-restitution"), "restitution")
     if not A.runs_all:
         warn("%s has no finished runs" % args.archive)
