@@ -118,16 +118,26 @@ def test_reading_is_lazy_and_missing_files_say_so(run, tmp_path):
 
 
 def test_an_added_output_is_one_line(run, tmp_path):
-    # How a new table (e.g. an evolution.csv per lambda window) joins Run: one _Table line.
+    # How a new table joins Run: one _Table line (here a made-up extra.csv
+    # that no run writes, so the tiny run itself lacks it).
     from shearzone._run import _Table
 
-    class RunWithEvolution(sz.Run):
-        evolution = _Table("evolution.csv")
+    class RunWithExtra(sz.Run):
+        extra = _Table("extra.csv")
 
-    d = tmp_path / "with_evolution"
+    d = tmp_path / "with_extra"
     shutil.copytree(run.path, d, ignore=shutil.ignore_patterns("samples", "checkpoints", "snapshots*"))
-    (d / "evolution.csv").write_text("lambda[rad],W[m]\n0.1,0.002\n0.2,nan\n")
-    ev = RunWithEvolution(d).evolution
-    assert list(ev["W"].isna()) == [False, True] and ev.attrs["units"] == {"lambda": "rad", "W": "m"}
-    with pytest.raises(sz.MissingOutput, match="has no evolution.csv"):
-        RunWithEvolution(run.path).evolution
+    (d / "extra.csv").write_text("lambda[rad],W[m]\n0.1,0.002\n0.2,nan\n")
+    ex = RunWithExtra(d).extra
+    assert list(ex["W"].isna()) == [False, True] and ex.attrs["units"] == {"lambda": "rad", "W": "m"}
+    with pytest.raises(sz.MissingOutput, match="has no extra.csv"):
+        RunWithExtra(run.path).extra
+
+
+def test_evolution_columns_and_units(run):
+    # The tiny run (lambda 0.4) is shorter than one 2.5-rad evolution window
+    # (analysis.evolution_interval's default), so the table has its header only.
+    ev = run.evolution
+    assert list(ev.columns)[:6] == ["lambda_begin", "lambda_end", "samples", "z_top", "z_top_fallback", "W"]
+    assert ev.attrs["units"]["W"] == "m" and ev.attrs["units"]["lambda_begin"] == "rad"
+    assert len(ev) == 0
