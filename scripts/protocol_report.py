@@ -57,6 +57,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+# The case labels and styles are the package's, so a case looks the same in
+# every figure shearzone draws (python/shearzone/plot.py).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+from shearzone.plot import CASE_LABEL, CASE_STYLE  # noqa: E402
+
 PROG = "protocol_report"
 NAN = float("nan")
 NO_DATA = "not resolved (no data)"
@@ -78,20 +83,6 @@ E_FIXED = ("E_soft_mu_real", "E_hard_mu_real")
 MU_FIXED = ("E_real_mu_soft", "E_real_mu_hard")
 DEFAULT_X = (0.0, 0.05, 0.25, 0.5, 0.75, 0.85, 1.0)
 MIXED_X = (0.05, 0.25, 0.5, 0.75, 0.85)
-CASE_LABEL = {
-    "real": "real",
-    "E_soft_mu_real": r"$E_\mathrm{soft}\,\mu_\mathrm{real}$",
-    "E_hard_mu_real": r"$E_\mathrm{hard}\,\mu_\mathrm{real}$",
-    "E_real_mu_soft": r"$E_\mathrm{real}\,\mu_\mathrm{soft}$",
-    "E_real_mu_hard": r"$E_\mathrm{real}\,\mu_\mathrm{hard}$",
-}
-CASE_STYLE = {
-    "real": ("k", "o"),
-    "E_soft_mu_real": ("tab:red", "s"),
-    "E_hard_mu_real": ("tab:blue", "D"),
-    "E_real_mu_soft": ("tab:green", "v"),
-    "E_real_mu_hard": ("tab:orange", "^"),
-}
 X_COLOR = {0.0: "tab:blue", 0.05: "tab:cyan", 0.25: "tab:green", 0.5: "k",
            0.75: "tab:orange", 0.85: "tab:brown", 1.0: "tab:red"}
 X_MARKER = {0.0: "o", 0.5: "D", 1.0: "^"}
