@@ -1848,7 +1848,8 @@ def section_An(A, R):
         warn("no restitution archive: section skipped")
         return "\n".join(out + [NO_DATA + ": no archive protocol-restitution.", ""])
     out += ["Default A_n = 4.1e-6 s (main archive, real case ensemble) against A_n calibrated to e = 0.7 "
-            "(protocol-restitution, one seed: main-window value ± block error).", ""]
+            "(protocol-restitution, one seed: main-window value ± block error, with the realisation spread σ_R "
+            "of the main archive added in quadrature, as for every single-run point).", ""]
     rows = []
     chi = {}
     for X in (0.0, 0.5, 1.0):
@@ -1872,8 +1873,11 @@ def section_An(A, R):
                                                       for d in dws), []))
     out += [md_table(["X", "paper μ", "μ, default A_n", "W [mm], default A_n", "μ, e = 0.7", "W [mm], e = 0.7"],
                      rows), ""]
-    c_def, n_def = chi2_against(*chi[id(A)])
-    c_res, n_res = chi2_against(*chi[id(R)])
+    # Only the X values both settings have, so that the two chi^2 count the same points.
+    both = [i for i in range(len(chi[id(A)][0]))
+            if isfin(chi[id(A)][0][i], chi[id(A)][1][i], chi[id(R)][0][i], chi[id(R)][1][i])]
+    c_def, n_def = chi2_against(*([lst[i] for i in both] for lst in chi[id(A)]))
+    c_res, n_res = chi2_against(*([lst[i] for i in both] for lst in chi[id(R)]))
     if isfin(c_def) and isfin(c_res):
         closer = "The default A_n" if c_def < c_res else "A_n calibrated to e = 0.7"
         wtxt = []
@@ -1881,9 +1885,9 @@ def section_An(A, R):
             if isfin(d[0]):
                 wtxt.append("%s %s σ from 1.22" % (lab, "%.1f" % abs(n_sigma(d[0], d[1], 1.22))
                                                  if isfin(n_sigma(d[0], d[1], 1.22)) else "?"))
-        out.append("**%s is closer to the paper's μ(X)**: χ² against 0.14 + 0.18 X² = %.1f (%d points) for the "
-                   "default A_n and %.1f (%d points) for e = 0.7%s." % (
-                       closer, c_def, n_def, c_res, n_res,
+        out.append("**%s is closer to the paper's μ(X)** at the X values both have (%s): χ² against "
+                   "0.14 + 0.18 X² = %.1f (%d points) for the default A_n and %.1f (%d points) for e = 0.7%s." % (
+                       closer, ", ".join("%g" % (0.0, 0.5, 1.0)[i] for i in both), c_def, n_def, c_res, n_res,
                        ("; W(0.5)/W(0): " + ", ".join(wtxt)) if wtxt else ""))
     else:
         out.append("A_n choice: " + NO_DATA + " (μ missing for one of the two settings).")
@@ -1996,6 +2000,8 @@ def main(argv=None):
     if W40 is not None:
         A.floor_fallback = W40
     R = Archive.load(os.path.join(parent, "protocol-restitution"), "restitution")
+    if R is not None:
+        R.floor_fallback = A  # one seed per X: the main archive's realisation spread
     if not A.runs_all:
         warn("%s has no finished runs" % args.archive)
     figdir = os.path.join(A.path, "figures")
