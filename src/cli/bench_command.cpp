@@ -140,23 +140,23 @@ int run_bench(const BenchOptions& o) {
 
   Engine e = make_engine(m);
   e.restore(bed.state);
-  if (o.steps > 0 && e.config().prefetch_from < 0) {
+  if (o.steps > 0 && e.profile().tunes()) {
     // The prefetch's timing trial (engine/prefetch_tuner.hpp) runs here,
     // untimed, on the bed itself, which is then restored with the trial's
     // decision: the timed steps are the bed's as without it, and as in a
     // long run, where a trial every 20 000 steps costs ~0.1 %, rather than
     // a short timing of which the trial would be half.
-    for (int k = 0; k < 40 && !e.prefetch_tuner().tuned(); ++k) e.run(50);
-    const PrefetchTuner trial = e.prefetch_tuner();
+    for (int k = 0; k < 40 && !e.profile().tuner().tuned(); ++k) e.run(50);
+    const PrefetchTuner trial = e.profile().tuner();
     e.restore(bed.state);
-    e.adopt_prefetch_trial(trial);
+    e.profile().adopt_trial(trial);
   }
   // The bed's own digest, before the timed steps: tells apart, between two
   // machines whose runs end on different digests, whether the beds differ.
   const std::string bed_digest = e.digest();
   const long n = static_cast<long>(e.particles().size());
   const long r0 = e.rebuilds();
-  e.reset_phase_times();
+  e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
   // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
   // cli/simulation.cpp): the last step of each run() stores every pair's
@@ -175,7 +175,7 @@ int run_bench(const BenchOptions& o) {
   }
   const double seconds = io::wall_seconds_now() - t0, cpu = io::process_cpu_seconds_now() - c0;
   progress.finish();
-  const PhaseTimes ph = e.phase_times();
+  const PhaseTimes ph = e.profile().phases();
   const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
   const PairCounts pc = count_pairs(e);
   const EngineStats st = e.stats();
@@ -206,13 +206,13 @@ int run_bench(const BenchOptions& o) {
       {"steps", o.steps},
       {"threads", threads},
       {"kernel", pair_kernel_name(e.pair_kernel())},
-      {"prefetch_from", e.config().prefetch_from},
+      {"prefetch_from", e.profile().prefetch_from()},
       // the pair loop's prefetch at the end of the run, and (prefetch_from =
       // -1) the last timing trial's mean seconds per pair loop each way
       {"prefetch",
-       {{"on", e.prefetching()}, {"tuned", e.config().prefetch_from < 0 && e.prefetch_tuner().tuned()},
-        {"trial_seconds_on", e.prefetch_tuner().mean_seconds(true)},
-        {"trial_seconds_off", e.prefetch_tuner().mean_seconds(false)}}},
+       {{"on", e.prefetching()}, {"tuned", e.profile().tunes() && e.profile().tuner().tuned()},
+        {"trial_seconds_on", e.profile().tuner().mean_seconds(true)},
+        {"trial_seconds_off", e.profile().tuner().mean_seconds(false)}}},
       {"wall_seconds", seconds},
       {"cpu_seconds", cpu},
       {"particle_steps_per_second", ps},

@@ -40,11 +40,10 @@ void ThreadOwnership::build(const PairList& pl, long n, int tn) {
 }
 
 void ThreadOwnership::Work::clear() {
-  for (auto* v : {&imported, &import_thread, &import_slot, &exported, &own_a, &own_b, &q, &a, &b}) v->clear();
-  for (auto* v : {&ex[0], &ev[0], &ew[0], &ex[1], &ev[1], &ew[1], &history, &force, &nxf}) v->clear();
+  for (auto* v : {&own_a, &own_b, &q, &a, &b}) v->clear();
+  for (auto* v : {&history, &force, &nxf}) v->clear();
   image.clear();
   overlap.clear();
-  import_base = 0;
   below = 0;
   own_filled = false;
 }
@@ -52,6 +51,7 @@ void ThreadOwnership::Work::clear() {
 void ThreadOwnership::reset_work(int tn) {
   work.resize(static_cast<std::size_t>(tn));
   for (Work& f : work) f.clear();
+  halo.clear(tn);
 }
 
 void ThreadOwnership::assign_pairs(const PairList& pl) {
@@ -60,7 +60,6 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
   pair_cut.assign(tn + 1, np);
   pair_cut[0] = 0;
   reset_work(tn);
-  imports = 0;
   ordered = true;
   if (tn == 1) return;  // one thread: every pair its own
   int t = 1;
@@ -83,17 +82,11 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     const long to = owner(other);
     if (to != t - 1) {
       work[to].q.push_back(static_cast<std::int32_t>(q));
-      work[to].imported.push_back(g);          // its foreign pair reads g
-      work[t - 1].imported.push_back(other);   // g's owner's own pair reads other
+      halo.want(static_cast<int>(to), g);   // its foreign pair reads g
+      halo.want(t - 1, other);              // g's owner's own pair reads other
     }
   }
-  for (int k = 0; k < tn; ++k) {
-    Work& f = work[k];
-    std::sort(f.imported.begin(), f.imported.end());
-    f.imported.erase(std::unique(f.imported.begin(), f.imported.end()), f.imported.end());
-    f.import_base = imports;
-    imports += static_cast<long>(f.imported.size());
-  }
+  halo.build(n_, [this](std::int32_t i) { return static_cast<int>(owner(i)); });
   for (int k = 0; k < tn; ++k) {
     Work& f = work[k];
     const std::size_t m = f.size();
@@ -114,38 +107,6 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     f.force.assign(m, Vec3{});
     f.nxf.assign(m, Vec3{});
   }
-  // Exports: each thread's particles that others import.
-  for (int k = 0; k < tn; ++k)
-    for (std::int32_t i : work[k].imported) work[owner(i)].exported.push_back(i);
-  for (int k = 0; k < tn; ++k) {
-    Work& f = work[k];
-    std::sort(f.exported.begin(), f.exported.end());
-    f.exported.erase(std::unique(f.exported.begin(), f.exported.end()), f.exported.end());
-    for (int buffer = 0; buffer < 2; ++buffer) {
-      f.ex[buffer].resize(f.exported.size());
-      f.ev[buffer].resize(f.exported.size());
-      f.ew[buffer].resize(f.exported.size());
-    }
-  }
-  for (int k = 0; k < tn; ++k) {
-    Work& f = work[k];
-    f.import_thread.resize(f.imported.size());
-    f.import_slot.resize(f.imported.size());
-    for (std::size_t e = 0; e < f.imported.size(); ++e) {
-      const std::int32_t i = f.imported[e];
-      const int o = static_cast<int>(owner(i));
-      const auto& ex = work[o].exported;
-      f.import_thread[e] = o;
-      f.import_slot[e] = static_cast<std::int32_t>(std::lower_bound(ex.begin(), ex.end(), i) - ex.begin());
-    }
-  }
-}
-
-std::int32_t ThreadOwnership::local_index(int tid, std::int32_t i) const {
-  if (i >= cut[tid] && i < cut[tid + 1]) return i;
-  const Work& f = work[tid];
-  const auto it = std::lower_bound(f.imported.begin(), f.imported.end(), i);
-  return static_cast<std::int32_t>(n_ + f.import_base + (it - f.imported.begin()));
 }
 
 void ThreadOwnership::prepare(const PairList& pl, int tid) {
@@ -206,15 +167,11 @@ bool ThreadOwnership::rebalance(const PairList& pl, long n) {
 }
 
 std::size_t ThreadOwnership::bytes() const {
-  std::size_t b = 0;
+  std::size_t b = halo.bytes();
   for (const auto& f : work)
-    b += (f.imported.capacity() + f.import_thread.capacity() + f.import_slot.capacity() + f.exported.capacity() +
-          f.own_a.capacity() + f.own_b.capacity() + f.q.capacity() + f.a.capacity() + f.b.capacity()) *
+    b += (f.own_a.capacity() + f.own_b.capacity() + f.q.capacity() + f.a.capacity() + f.b.capacity()) *
              sizeof(std::int32_t) +
-         f.image.capacity() +
-         (f.ex[0].capacity() + f.ev[0].capacity() + f.ew[0].capacity() + f.ex[1].capacity() + f.ev[1].capacity() +
-          f.ew[1].capacity() + f.history.capacity() + f.force.capacity() + f.nxf.capacity()) *
-             sizeof(Vec3) +
+         f.image.capacity() + (f.history.capacity() + f.force.capacity() + f.nxf.capacity()) * sizeof(Vec3) +
          f.overlap.capacity() * sizeof(double);
   return b + (samples_.capacity() + busy.capacity()) * sizeof(double);
 }

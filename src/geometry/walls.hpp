@@ -63,10 +63,26 @@ struct AxialCylinder {
 // Maximum number of walls a particle can keep tangential history with.
 inline constexpr int kMaxWalls = 4;
 
+// Walls are numbered floors first, then cylinders.
 struct WallSet {
   std::vector<FloorPlane> floors;
   std::vector<AxialCylinder> cylinders;
   int count() const { return static_cast<int>(floors.size() + cylinders.size()); }
+  WallTouch touch(int wi, const Vec3& x, double R) const {
+    const int nf = static_cast<int>(floors.size());
+    return wi < nf ? floors[wi].touch(x, R) : cylinders[wi - nf].touch(x, R);
+  }
+  // Whether wall wi moves at the point (of its surface): a floor by the
+  // part the point is in, a cylinder as a whole.
+  bool moves_at(int wi, const Vec3& point) const {
+    const int nf = static_cast<int>(floors.size());
+    if (wi < nf) {
+      const FloorPlane& fl = floors[wi];
+      const double r2 = point.x * point.x + point.y * point.y;
+      return (r2 < fl.split_radius * fl.split_radius ? fl.omega_inner : fl.omega_outer) != 0.0;
+    }
+    return cylinders[wi - nf].omega != 0.0;
+  }
 };
 
 }  // namespace shz

@@ -1,5 +1,6 @@
 #pragma once
 // Small hand-built systems for engine tests.
+#include <algorithm>
 #include <cmath>
 
 #include "contact/pair_params.hpp"
@@ -48,6 +49,45 @@ inline Particles random_gas(int n, double Rp, double Rc, double zmax, double spe
     ++k;
   }
   return p;
+}
+
+// Like random_gas, but at rest, in an annulus (an inner radius, to keep
+// clear of the wedge's axis) and packed closer. Non-overlapping spheres of radius R +- 5 % (centres at least 2.12 R apart,
+// so that many gaps fall below the skin) at radii [r0, r1) and heights
+// (R, zmax) of a sector, placed one by one at random: keep the volume
+// fraction of the 1.06 R exclusion spheres well below the ~38 % where such
+// a placement jams.
+inline Particles random_bed(int n, double R, double r0, double r1, double zmax, double sector, std::uint64_t seed) {
+  Particles p;
+  Rng rng(seed);
+  while (static_cast<int>(p.size()) < n) {
+    const double r = std::sqrt(rng.uniform(r0 * r0, r1 * r1));
+    const double th = rng.uniform(0, sector);
+    const Vec3 x{r * std::cos(th), r * std::sin(th), rng.uniform(R, zmax - R)};
+    bool ok = true;
+    for (std::size_t j = 0; j < p.size() && ok; ++j) ok = norm(p.x[j] - x) > 2.12 * R;
+    if (ok) p.add(static_cast<std::int64_t>(p.size()), 0, R * rng.uniform(0.95, 1.05), 1017, x);
+  }
+  return p;
+}
+
+// A saved state (Engine::save) with its pair list reversed: the same pairs,
+// out of the generator order every list the engine builds is in.
+inline DataBundle with_pairs_reversed(DataBundle b) {
+  for (const char* k : {"engine/pair_a", "engine/pair_b", "engine/pair_image"}) {
+    auto& v = b.i64.at(k);
+    std::reverse(v.begin(), v.end());
+  }
+  for (const char* k : {"engine/pair_history", "engine/pair_force", "engine/pair_nxf"}) {
+    auto& v = b.f64.at(k);  // Vec3 arrays: x, y, z per pair
+    const std::size_t np = v.size() / 3;
+    std::vector<double> r(v.size());
+    for (std::size_t q = 0; q < np; ++q)
+      for (int c = 0; c < 3; ++c) r[3 * q + c] = v[3 * (np - 1 - q) + c];
+    v.swap(r);
+  }
+  std::reverse(b.f64.at("engine/pair_overlap").begin(), b.f64.at("engine/pair_overlap").end());
+  return b;
 }
 
 }  // namespace shz::test

@@ -193,20 +193,7 @@ TEST(ContactHistory, CarryOverDoesNotDependOnTheOldListsOrder) {
   for (std::size_t q = 0; q < e.pairs().size(); ++q) touching += !(e.pairs().history[q] == Vec3{});
   ASSERT_GT(touching, 150);  // else the test would test little
   const DataBundle saved = e.save();
-  DataBundle reversed = saved;
-  for (const char* k : {"engine/pair_a", "engine/pair_b", "engine/pair_image"}) {
-    auto& v = reversed.i64.at(k);
-    std::reverse(v.begin(), v.end());
-  }
-  for (const char* k : {"engine/pair_history", "engine/pair_force", "engine/pair_nxf"}) {
-    auto& v = reversed.f64.at(k);  // Vec3 arrays: x, y, z per pair
-    std::vector<double> r(v.size());
-    const std::size_t np = v.size() / 3;
-    for (std::size_t q = 0; q < np; ++q)
-      for (int c = 0; c < 3; ++c) r[3 * q + c] = v[3 * (np - 1 - q) + c];
-    v.swap(r);
-  }
-  std::reverse(reversed.f64.at("engine/pair_overlap").begin(), reversed.f64.at("engine/pair_overlap").end());
+  const DataBundle reversed = test::with_pairs_reversed(saved);
   Engine in_order(p, walls, wd, table, cfg), out_of_order(p, walls, wd, table, cfg);
   in_order.restore(saved);
   out_of_order.restore(reversed);

@@ -140,9 +140,9 @@ TEST(PairKernel, PrefetchChangesNoBit) {
     always.run(3000);
     tuned.run(3000);
     // The trial ran both ways.
-    EXPECT_TRUE(tuned.prefetch_tuner().tuned());
-    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(true), 0.0);
-    EXPECT_GT(tuned.prefetch_tuner().mean_seconds(false), 0.0);
+    EXPECT_TRUE(tuned.profile().tuner().tuned());
+    EXPECT_GT(tuned.profile().tuner().mean_seconds(true), 0.0);
+    EXPECT_GT(tuned.profile().tuner().mean_seconds(false), 0.0);
     for (const Engine* e : {&always, &tuned}) {
       EXPECT_EQ(e->digest(), never.digest()) << threads << " threads";
       EXPECT_TRUE(same_bits(e->particles().f, never.particles().f)) << threads << " threads";

@@ -100,7 +100,7 @@ TEST(ThreadOwnership, EveryPairIsOwnedByItsGeneratorAndForeignWhereItCrosses) {
   EXPECT_GT(crossing_images, 10);
 }
 
-// What each thread reads (Engine::forces_body): its own particles at their
+// What each thread reads (Engine::pair_loop): its own particles at their
 // indices and exactly the other threads' particles that its pairs take part
 // in at its imports, each copied from its owner's export buffer; every
 // thread exports exactly its particles that others import; prepare() gives
@@ -118,6 +118,7 @@ TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
     for (int t = 0; t < tn; ++t) {
       own.prepare(pl, t);
       const ThreadOwnership::Work& f = own.work[t];
+      const Halo::Member& hm = own.halo.member(t);
       // Its imports: the other threads' particles of its own and foreign pairs.
       std::vector<std::int32_t> needed;
       auto note = [&](std::int32_t i) {
@@ -133,13 +134,13 @@ TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
       }
       std::sort(needed.begin(), needed.end());
       needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
-      EXPECT_EQ(f.imported, needed) << tn << " threads, thread " << t;
-      EXPECT_EQ(f.import_base, imports);
-      imports += static_cast<long>(f.imported.size());
+      EXPECT_EQ(hm.imported, needed) << tn << " threads, thread " << t;
+      EXPECT_EQ(hm.base, imports);
+      imports += static_cast<long>(hm.imported.size());
       // Every index the kernel reads is its own particle or one of its imports.
       auto local_ok = [&](std::int32_t j) {
         return (j >= own.cut[t] && j < own.cut[t + 1]) ||
-               (j >= n + f.import_base && j < n + f.import_base + static_cast<long>(f.imported.size()));
+               (j >= n + hm.base && j < n + hm.base + static_cast<long>(hm.imported.size()));
       };
       const long q0 = own.pair_cut[t];
       ASSERT_EQ(f.own_a.size(), static_cast<std::size_t>(own.pair_cut[t + 1] - q0));
@@ -154,26 +155,26 @@ TEST(ThreadOwnership, ImportsAndExportsNameTheRightParticles) {
         EXPECT_EQ(f.history[e], pl.history[f.q[e]]);
         EXPECT_EQ(f.overlap[e], pl.overlap[f.q[e]]);
       }
-      ASSERT_EQ(f.import_thread.size(), f.imported.size());
-      ASSERT_EQ(f.import_slot.size(), f.imported.size());
-      for (std::size_t e = 0; e < f.imported.size(); ++e) {
-        const std::int32_t i = f.imported[e];
-        ASSERT_EQ(f.import_thread[e], own.owner(i));
-        ASSERT_NE(f.import_thread[e], t);
-        const ThreadOwnership::Work& src = own.work[f.import_thread[e]];
-        ASSERT_GE(f.import_slot[e], 0);
-        ASSERT_LT(f.import_slot[e], static_cast<std::int32_t>(src.exported.size()));
-        EXPECT_EQ(src.exported[f.import_slot[e]], i);
-        wanted[f.import_thread[e]].push_back(i);
+      ASSERT_EQ(hm.import_from.size(), hm.imported.size());
+      ASSERT_EQ(hm.import_slot.size(), hm.imported.size());
+      for (std::size_t e = 0; e < hm.imported.size(); ++e) {
+        const std::int32_t i = hm.imported[e];
+        ASSERT_EQ(hm.import_from[e], own.owner(i));
+        ASSERT_NE(hm.import_from[e], t);
+        const Halo::Member& src = own.halo.member(hm.import_from[e]);
+        ASSERT_GE(hm.import_slot[e], 0);
+        ASSERT_LT(hm.import_slot[e], static_cast<std::int32_t>(src.exported.size()));
+        EXPECT_EQ(src.exported[hm.import_slot[e]], i);
+        wanted[hm.import_from[e]].push_back(i);
       }
     }
-    EXPECT_EQ(own.imports, imports);
+    EXPECT_EQ(own.halo.size(), imports);
     EXPECT_GT(imports, 0) << tn;  // the random list crosses the cuts
     for (int t = 0; t < tn; ++t) {
       std::sort(wanted[t].begin(), wanted[t].end());
       wanted[t].erase(std::unique(wanted[t].begin(), wanted[t].end()), wanted[t].end());
-      EXPECT_EQ(own.work[t].exported, wanted[t]) << tn << " threads, thread " << t;
-      for (int buffer = 0; buffer < 2; ++buffer) EXPECT_EQ(own.work[t].ex[buffer].size(), wanted[t].size());
+      EXPECT_EQ(own.halo.member(t).exported, wanted[t]) << tn << " threads, thread " << t;
+      for (int buffer = 0; buffer < 2; ++buffer) EXPECT_EQ(own.halo.member(t).ex[buffer].size(), wanted[t].size());
     }
   }
 }
@@ -188,7 +189,7 @@ TEST(ThreadOwnership, ListOutOfGeneratorOrderHasNoForeignPairs) {
   own.build(pl, n, 2);
   EXPECT_FALSE(own.ordered);
   EXPECT_EQ(own.work[0].size() + own.work[1].size(), 0u);
-  EXPECT_EQ(own.imports, 0);
+  EXPECT_EQ(own.halo.size(), 0);
 }
 
 // A restored list out of generator order (the engine never builds one) is
@@ -210,20 +211,7 @@ TEST(ThreadOwnership, RestoredListOutOfOrderGivesTheOneThreadBits) {
   e.run(6000);
   // Just after a rebuild, so that the next steps keep the restored list.
   for (const long r = e.rebuilds(); e.rebuilds() == r;) e.step();
-  DataBundle reversed = e.save();
-  for (const char* k : {"engine/pair_a", "engine/pair_b", "engine/pair_image"}) {
-    auto& v = reversed.i64.at(k);
-    std::reverse(v.begin(), v.end());
-  }
-  for (const char* k : {"engine/pair_history", "engine/pair_force", "engine/pair_nxf"}) {
-    auto& v = reversed.f64.at(k);  // Vec3 arrays: x, y, z per pair
-    const std::size_t np = v.size() / 3;
-    std::vector<double> r(v.size());
-    for (std::size_t q = 0; q < np; ++q)
-      for (int c = 0; c < 3; ++c) r[3 * q + c] = v[3 * (np - 1 - q) + c];
-    v.swap(r);
-  }
-  std::reverse(reversed.f64.at("engine/pair_overlap").begin(), reversed.f64.at("engine/pair_overlap").end());
+  const DataBundle reversed = test::with_pairs_reversed(e.save());
   // Few enough steps that the restored list is used throughout.
   const long steps = 10;
   Engine one(p, walls, wd, table, cfg);
@@ -239,6 +227,53 @@ TEST(ThreadOwnership, RestoredListOutOfOrderGivesTheOneThreadBits) {
     EXPECT_EQ(many.digest(), one.digest()) << threads << " threads";
   }
   omp_set_num_threads(saved_threads);
+}
+
+
+// Driven from inside another parallel region, the engine's own regions are
+// nested and get teams of one thread (at OpenMP's default of one active
+// level) while omp_get_max_threads() still says 2: the ownership built for
+// 2 threads is not the team that runs. Then thread 0 evaluates every pair
+// and the ownership is dropped after the evaluation (Engine::team_): the
+// bits of a plain 1-thread run, rebuilds included.
+TEST(ThreadOwnership, RunInsideAParallelRegionGivesTheOneThreadBits) {
+  const Material m = test::soft_material(0.3);
+  const PairTable table = test::single_species_table(m, 4.1e-6);
+  const Particles p = test::random_gas(300, 1.2e-3, 0.015, 0.03, 0.3, 17);
+  EngineConfig cfg;
+  cfg.dt = 2e-6;
+  cfg.skin = 2e-4;
+  cfg.gravity = {0, 0, -200};
+  const WallSet walls = test::cylinder_walls(0.015);
+  const int saved_threads = omp_get_max_threads();
+  const int saved_levels = omp_get_max_active_levels();
+  omp_set_num_threads(1);
+  Engine one(p, walls, Wedge{}, table, cfg);
+  one.run(800);
+  ASSERT_GT(one.rebuilds(), 2);
+  omp_set_num_threads(2);
+  omp_set_max_active_levels(1);
+  Engine nested(p, walls, Wedge{}, table, cfg);
+  int max_threads = 0, team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      max_threads = omp_get_max_threads();
+#pragma omp parallel
+      {
+#pragma omp single
+        team = omp_get_num_threads();
+      }
+      nested.run(800);
+    }
+  }
+  omp_set_max_active_levels(saved_levels);
+  omp_set_num_threads(saved_threads);
+  ASSERT_EQ(max_threads, 2) << "the engine would build for the team that runs: the test would test little";
+  ASSERT_EQ(team, 1);
+  EXPECT_EQ(nested.rebuilds(), one.rebuilds());
+  EXPECT_EQ(nested.digest(), one.digest());
 }
 
 }  // namespace
