@@ -93,6 +93,9 @@ set_target_properties(shearzone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The packs' generic paths for W = 4 and 8 are tested in a baseline
+# translation unit, where GCC notes each wide vector argument's ABI.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/core/test_simd_pack.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # One test executable per layer so a layer's tests build on their own.
 foreach(layer core contact geometry engine setup analysis io cli)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${layer}/*.cpp)
