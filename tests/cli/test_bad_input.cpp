@@ -48,8 +48,10 @@ TEST(BadInputFile, UnknownKeyInFileNamesLineAndSuggestion) {
   }
   const CmdResult r = run_cli("run " + cfg + " --out " + dir + "/run");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("split_radius"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("3"), std::string::npos) << r.out;  // line number
+  // The file and line of the key (line 3), the key as written, the suggestion.
+  EXPECT_NE(r.out.find(cfg + ":3: unknown key 'cell.split_radus' (did you mean 'cell.split_radius'?)"),
+            std::string::npos)
+      << r.out;
   EXPECT_FALSE(fs::exists(dir + "/run"));
 }
 
@@ -66,7 +68,7 @@ TEST(BadInputFile, ExistingRunIsNotOverwrittenWithoutForce) {
 TEST(BadInputFile, UnknownSpeciesInContactCommand) {
   const CmdResult r = run_cli("contact --species A,C --speed 0.02");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("C"), std::string::npos);
+  EXPECT_NE(r.out.find("--species: unknown species 'C' (expected A or B)"), std::string::npos) << r.out;
 }
 
 }  // namespace

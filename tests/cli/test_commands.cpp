@@ -68,7 +68,8 @@ TEST(AnalyzeSlow, ReproducesOnTheFlyFieldsAndChangesWithWidth) {
   const CmdResult wide = run_cli("analyze " + dir + " --set analysis.width=2mm");
   ASSERT_EQ(wide.code, 0) << wide.out;
   EXPECT_NE(read_file(dir + "/fields.csv"), fields);
-  EXPECT_NE(read_file(dir + "/results.json").find("0.002"), std::string::npos);  // the width is recorded
+  // The width is recorded, in metres, where results.json keeps the analysis settings.
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir + "/results.json"))["analysis"]["width"].get<double>(), 0.002);
   // Only analysis keys may change.
   EXPECT_EQ(run_cli("analyze " + dir + " --set cell.omega=1").code, 2);
 }
