@@ -71,6 +71,25 @@ inline Particles random_bed(int n, double R, double r0, double r1, double zmax, 
   return p;
 }
 
+// A gas of n spheres (radius 1.2 mm, up to 0.3 m/s) in a closed cylinder of
+// radius rc, under 200 m/s^2 of gravity, its floor turning at floor_omega:
+// it settles into a sheared packing whose contacts have springs, and
+// rebuilds its list every ~100 steps.
+struct ShearedGas {
+  Particles p;
+  WallSet walls;
+  PairTable table = single_species_table(soft_material(0.3), 4.1e-6);
+  EngineConfig cfg;
+  ShearedGas(int n, std::uint64_t seed, double rc = 0.015, double floor_omega = 5)
+      : p(random_gas(n, 1.2e-3, rc, 0.03, 0.3, seed)), walls(cylinder_walls(rc)) {
+    cfg.dt = 2e-6;
+    cfg.skin = 2e-4;
+    cfg.gravity = {0, 0, -200};
+    walls.floors[0].omega_inner = walls.floors[0].omega_outer = floor_omega;
+  }
+  Engine engine() const { return Engine(p, walls, Wedge{}, table, cfg); }
+};
+
 // A saved state (Engine::save) with its pair list reversed: the same pairs,
 // out of the generator order every list the engine builds is in.
 inline DataBundle with_pairs_reversed(DataBundle b) {

@@ -14,22 +14,8 @@
 namespace shz {
 namespace {
 
-struct Gas {
-  Particles p = test::random_gas(200, 1.2e-3, 0.012, 0.03, 0.3, 23);
-  WallSet walls = test::cylinder_walls(0.012);
-  PairTable table = test::single_species_table(test::soft_material(0.3), 4.1e-6);
-  EngineConfig cfg;
-  Gas() {
-    cfg.dt = 2e-6;
-    cfg.skin = 2e-4;
-    cfg.gravity = {0, 0, -200};
-    walls.floors[0].omega_inner = walls.floors[0].omega_outer = 5;
-  }
-  Engine engine() const { return Engine(p, walls, Wedge{}, table, cfg); }
-};
-
 TEST(EngineState, RestoredSaveContinuesTheIdenticalTrajectory) {
-  const Gas s;
+  const test::ShearedGas s(200, 23, 0.012);
   Engine a = s.engine();
   a.run(400);
   const DataBundle saved = a.save();
@@ -49,7 +35,7 @@ TEST(EngineState, RestoredSaveContinuesTheIdenticalTrajectory) {
 }
 
 TEST(EngineState, DigestIsOfThePhysicalStateNotOfTheMemoryOrder) {
-  const Gas s;
+  const test::ShearedGas s(200, 23, 0.012);
   Engine e = s.engine();
   e.run(400);
   EngineState st;
@@ -91,7 +77,7 @@ TEST(EngineState, DigestIsOfThePhysicalStateNotOfTheMemoryOrder) {
 }
 
 TEST(EngineState, DamagedSaveIsRefusedAndTheStateKept) {
-  const Gas s;
+  const test::ShearedGas s(200, 23, 0.012);
   Engine e = s.engine();
   e.run(300);
   const std::string before = e.digest();

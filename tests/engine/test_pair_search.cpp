@@ -178,7 +178,9 @@ TEST(PairSearch, ListIsInGeneratorOrderAndTheSameOnAnyThreads) {
   EXPECT_EQ(l.image, lists[1].image);
   long through_images = 0;
   for (std::size_t q = 0; q < l.size(); ++q) {
-    if (q > 0) EXPECT_LE(l.generator(q - 1), l.generator(q)) << q;
+    if (q > 0) {
+      EXPECT_LE(l.generator(q - 1), l.generator(q)) << q;
+    }
     EXPECT_LT(p.id[l.a[q]], p.id[l.b[q]]) << q;
     through_images += l.image[q] != 0;
   }

@@ -195,40 +195,30 @@ TEST(ThreadOwnership, ListOutOfGeneratorOrderHasNoForeignPairs) {
 // A restored list out of generator order (the engine never builds one) is
 // evaluated by thread 0 alone: on 2 and 3 threads the same bits as on one.
 TEST(ThreadOwnership, RestoredListOutOfOrderGivesTheOneThreadBits) {
-  const Material m = test::soft_material(0.3);
-  const PairTable table = test::single_species_table(m, 4.1e-6);
-  const Particles p = test::random_gas(400, 1.2e-3, 0.015, 0.03, 0.3, 11);
-  EngineConfig cfg;
-  cfg.dt = 2e-6;
-  cfg.skin = 2e-4;
-  cfg.gravity = {0, 0, -200};
-  const Wedge wd;
-  WallSet walls = test::cylinder_walls(0.015);
-  walls.floors[0].omega_inner = walls.floors[0].omega_outer = 5;
+  const test::ShearedGas g(400, 11);
   const int saved_threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  Engine e(p, walls, wd, table, cfg);
+  Engine e = g.engine();
   e.run(6000);
   // Just after a rebuild, so that the next steps keep the restored list.
   for (const long r = e.rebuilds(); e.rebuilds() == r;) e.step();
   const DataBundle reversed = test::with_pairs_reversed(e.save());
   // Few enough steps that the restored list is used throughout.
   const long steps = 10;
-  Engine one(p, walls, wd, table, cfg);
+  Engine one = g.engine();
   one.restore(reversed);
   const long rebuilds = one.rebuilds();
   one.run(steps);
   ASSERT_EQ(one.rebuilds(), rebuilds) << "the restored list was replaced: the test would test little";
   for (int threads : {2, 3}) {
     omp_set_num_threads(threads);
-    Engine many(p, walls, wd, table, cfg);
+    Engine many = g.engine();
     many.restore(reversed);
     many.run(steps);
     EXPECT_EQ(many.digest(), one.digest()) << threads << " threads";
   }
   omp_set_num_threads(saved_threads);
 }
-
 
 // Driven from inside another parallel region, the engine's own regions are
 // nested and get teams of one thread (at OpenMP's default of one active
@@ -237,23 +227,16 @@ TEST(ThreadOwnership, RestoredListOutOfOrderGivesTheOneThreadBits) {
 // and the ownership is dropped after the evaluation (Engine::team_): the
 // bits of a plain 1-thread run, rebuilds included.
 TEST(ThreadOwnership, RunInsideAParallelRegionGivesTheOneThreadBits) {
-  const Material m = test::soft_material(0.3);
-  const PairTable table = test::single_species_table(m, 4.1e-6);
-  const Particles p = test::random_gas(300, 1.2e-3, 0.015, 0.03, 0.3, 17);
-  EngineConfig cfg;
-  cfg.dt = 2e-6;
-  cfg.skin = 2e-4;
-  cfg.gravity = {0, 0, -200};
-  const WallSet walls = test::cylinder_walls(0.015);
+  const test::ShearedGas g(300, 17, 0.015, 0.0);
   const int saved_threads = omp_get_max_threads();
   const int saved_levels = omp_get_max_active_levels();
   omp_set_num_threads(1);
-  Engine one(p, walls, Wedge{}, table, cfg);
+  Engine one = g.engine();
   one.run(800);
   ASSERT_GT(one.rebuilds(), 2);
   omp_set_num_threads(2);
   omp_set_max_active_levels(1);
-  Engine nested(p, walls, Wedge{}, table, cfg);
+  Engine nested = g.engine();
   int max_threads = 0, team = 0;
 #pragma omp parallel num_threads(2)
   {
