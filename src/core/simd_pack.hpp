@@ -109,9 +109,8 @@ struct Pack {
 #endif
     } else if constexpr (W == 4) {
 #if defined(__AVX__)
-      // Four loads into halves and one insert, not vgatherdpd: the pair
-      // loop 1.12x (hard anchor) and 1.08-1.09x (soft) faster on AMD Zen 3, whose
-      // gathers are slow (in-process A/B, 1 thread; docs/performance.md).
+      // Four loads into halves and one insert, not vgatherdpd: AVX2-only
+      // CPUs (AMD Zen 3) have slow gathers (docs/performance.md, "The pair loop").
       const __m128d lo = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
       const __m128d hi = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
       return Pack((V)_mm256_insertf128_pd(_mm256_castpd128_pd256(lo), hi, 1));
@@ -128,8 +127,7 @@ struct Pack {
 #endif
     } else if constexpr (W == 4) {
 #if defined(__AVX__)
-      // Element loads, as for the doubles above (no change measured on a
-      // two-species bed: 0.8 %, within the noise).
+      // Element loads, as for the doubles above.
       return (Index)_mm_setr_epi32(base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]);
 #endif
     }
@@ -178,7 +176,7 @@ struct Pack {
       // before its record so that it lands in lanes 4..6, by integer
       // arithmetic, as that address may lie before the array), then two
       // rounds of two-register permutes: 8 loads and 7 permutes instead of
-      // 3 gathers, 1.05-1.10x the pair loop on the anchors (AMD Zen 5).
+      // 3 gathers, which are slower (docs/performance.md, "The pair loop").
       const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(base);
       auto two = [&](int l) {
         const __m512d r = _mm512_maskz_loadu_pd(0x07, base + 3 * idx[l]);
@@ -197,10 +195,8 @@ struct Pack {
 #endif
     } else if constexpr (W == 4) {
 #if defined(__AVX__)
-      // 4 record loads and a transpose instead of 3 gathers. With the
-      // element loads above and the table compress below, the pair loop is
-      // 1.47x (hard anchor) and 1.33x (soft) faster on AMD Zen 3 (AVX2, no
-      // AVX-512; in-process A/B, 1 thread, docs/performance.md).
+      // 4 record loads and a transpose instead of 3 gathers (slow on
+      // AVX2-only CPUs; docs/performance.md, "The pair loop").
       records4(base + 3 * static_cast<std::ptrdiff_t>(idx[0]), base + 3 * static_cast<std::ptrdiff_t>(idx[1]),
                base + 3 * static_cast<std::ptrdiff_t>(idx[2]), base + 3 * static_cast<std::ptrdiff_t>(idx[3]), x, y, z);
       return;

@@ -1,5 +1,5 @@
 #pragma once
-// The candidate test of the neighbour search (Engine::rebuild, step 5): of
+// The candidate test of the neighbour search (engine/pair_search.hpp): of
 // runs [t0, t1) of the grid's binned items (the rows of particle i's
 // stencil), those that become pairs of i, in the order of the runs and of
 // their items. An item does when it lies within
@@ -10,10 +10,8 @@
 // It comes in three widths with the same results (the same IEEE operations
 // per item; only the comparisons take another form): one item at a time, 4
 // at a time on AVX2 and 8 at a time on AVX-512, picked together with the
-// pair kernel. Why the wide ones: about 53 items are tested per particle and
-// 1 in 12 passes; one at a time the test took ~45 instructions per item, and
-// the search was most of a rebuild (cachegrind on the R75 scaling bed,
-// docs/performance-history.md).
+// pair kernel. Why the wide ones: one item at a time, the test was most of
+// a rebuild (docs/performance.md, "The neighbour search").
 #include <cstdint>
 #include <vector>
 

@@ -62,7 +62,7 @@ std::int32_t Halo::tail_index(int m, std::int32_t i) const {
 // Kept across the steps of a run rather than grown and trimmed at every
 // step: the growth zero-fills the tail on the master thread, and the
 // importers' first writes would then take those lines from its cache
-// (docs/performance-history.md, "The imports' tail").
+// (docs/performance-history.md, "Exports without a barrier").
 void Halo::grow_tail(Particles& p) {
   const std::size_t n = p.size(), need = n + static_cast<std::size_t>(size_);
   if (p.x.size() == need) return;

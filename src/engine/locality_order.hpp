@@ -8,19 +8,10 @@
 // axis fastest. A particle's neighbours then lie in its own slab or in the
 // two next to it, so a pair's particles are at most about two slabs apart
 // in index, and the pair loop, which runs over the particles in index order,
-// reads each slab's partners in a stream that moves along with it. In the
-// 199 679-particle scaling bed (a 30-degree wedge of R_o = 707 mm, ~7 cells
-// deep, ~850 particles per slab) that made the pair loop 9-18 % faster than
-// along the Morton curve, whose block boundaries put 7 % of the pairs more
-// than 1 024 indices apart (docs/performance.md, "Slabs").
-//
-// Why not the grid's own linear order (x fastest, then y, then z): in a wide,
-// shallow bed, particles one cell apart in z are then a whole horizontal
-// layer apart in memory (~20 000 particles in a 200 000-particle cell). In
-// the 90 000-particle scaling bed 38 % of the pairs joined particles more
-// than 2048 indices apart in that order, 4.5 % along the Morton curve
-// (docs/performance-history.md). The slabs' order is that order with the
-// axes ranked by their length, so that the shortest runs fastest.
+// reads each slab's partners in a stream that moves along with it. The
+// Morton curve's block boundaries put more pairs far apart, and the grid's
+// plain order (x fastest) puts particles one cell apart in z a whole layer
+// apart in a wide, shallow bed (docs/performance.md, "Memory order").
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -52,13 +43,10 @@ inline std::uint64_t morton_code(int cx, int cy, int cz) {
   return spread_bits_3(c(cx)) | spread_bits_3(c(cy)) << 1 | spread_bits_3(c(cz)) << 2;
 }
 
-// Slabs are used while one holds, on average, at most this many particles.
-// Why a limit: a pair's particles are up to about two slabs apart, and the
-// particles' data between them (~130 B each) should stay in the core's
-// second-level cache while the pair loop streams past; 2 048 particles of
-// data are ~270 KiB, half of a 512 KiB L2 (Zen 3; Zen 5 has 1 MiB). Slabs of
-// ~1 700 particles on average (the same 199 679-particle bed cut across its
-// middle axis) ran the pair loop about as fast as the Morton curve did.
+// Slabs are used while one holds, on average, at most this many particles:
+// the particles' data between a pair's two (~130 B each, up to about two
+// slabs) should stay in the core's second-level cache while the pair loop
+// streams past; 2 048 particles are ~270 KiB, half of a 512 KiB L2.
 inline constexpr double kMaxSlabParticles = 2048;
 
 // Whether n particles on grid g are sorted in slabs (else along the Morton curve).

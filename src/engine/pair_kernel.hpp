@@ -42,14 +42,14 @@ struct PairKernelArgs {
   double dt = 0;             // tangential spring increment
   // Scatter targets (force, torque per particle; added to) or null. Only
   // the particles [own_lo, own_hi) are scattered to (the calling thread's
-  // own, see Engine::forces_body); scatter_all: every particle (one thread).
+  // own, engine/thread_ownership.hpp); scatter_all: every particle (one thread).
   Vec3* scatter_force = nullptr;
   Vec3* scatter_torque = nullptr;
   long own_lo = 0, own_hi = 0;
   bool scatter_all = false;
   // Whether force and nxf are written for every touching pair. When false
   // (and the pairs are scattered) they are not written at all; the stale
-  // values are never read (Engine::step stores them on the last step of
+  // values are never read (Engine::run stores them on the last step of
   // every run).
   bool store_results = true;
 };

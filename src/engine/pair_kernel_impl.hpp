@@ -121,23 +121,15 @@ struct PackedPairs {
 };
 
 // With PairKernelArgs::prefetch, the data of the particle this far ahead of
-// a pack's first a (in index order) are prefetched, once per pack. Why: the
-// pair list runs over particles in index order (cells sorted in slabs or
-// along a Morton curve, engine/locality_order.hpp), and a particle's x, v,
-// w, radius and accumulators are first read, as b, by its lowest-index
-// neighbour, often hundreds of indices earlier. Once the particles' data no
-// longer fit in the last-level cache those first reads wait for memory: the
-// hardware prefetchers do not follow the gathers. In slabs a pair's
-// particles are up to about two slabs apart (~850 particles per slab on
-// average, up to ~1 700, in the 199 679-particle scaling bed): there 2048
-// ahead ran the pair loop 5-9 % faster than 1024, and 3072 to 6144 as fast
-// as 2048 (docs/performance.md, "Slabs"). Along the Morton curve 512, 1024
-// and 2048 measured about the same at 200 000 particles, 8192 lost most of
-// the gain. 2048 particles of data are ~270 KiB.
+// a pack's first a (in index order) are prefetched, once per pack. Why: a
+// particle's data are first read, as b, by its lowest-index neighbour, often
+// hundreds of indices earlier, and the hardware prefetchers do not follow
+// the gathers. In slabs a pair's particles are up to about two slabs apart
+// (engine/locality_order.hpp): 2048 covers that, at ~270 KiB of particle
+// data (docs/performance.md, "The pair loop").
 inline constexpr long kPrefetchAhead = 2048;
 // Always inlined: GCC 12 finds a function of nothing but prefetches free of
-// side effects and deletes its calls before it would inline it (the first
-// version of this compiled to no prefetch at all; objdump shows 8 now).
+// side effects and deletes its calls before it would inline it.
 template <int W>
 [[gnu::always_inline]] inline void prefetch_particle(const PairKernelArgs& g, long i) {
   if (i >= g.n_particles) return;

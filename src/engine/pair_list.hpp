@@ -4,7 +4,7 @@
 // in) and particle b[p], whose position must be rotated by image[p] wedge
 // angles to meet a. Forces are computed per pair and added into the
 // particles' accumulators in pair order, by the thread that owns each
-// particle (Engine::forces_body), so no two threads ever write the same
+// particle (Engine::pair_loop), so no two threads ever write the same
 // memory and every sum is added in the same order: results do not depend on
 // the thread count.
 //
@@ -31,19 +31,16 @@ struct PairList {
 
   std::size_t size() const { return a.size(); }
   // The particle whose neighbour search listed pair q: the smaller index,
-  // or a for a pair through a wedge image (Engine::rebuild, step 5). It is
+  // or a for a pair through a wedge image (engine/pair_search.hpp). It is
   // nondecreasing in q in every list the engine builds.
   std::int32_t generator(std::size_t q) const { return generator_of(a[q], b[q], image[q]); }
   // The same rule for the particles a, b (any indexing) and image k.
   static std::int32_t generator_of(std::int32_t a, std::int32_t b, std::int8_t k) { return k != 0 ? a : std::min(a, b); }
   // For a new list: overlap 0 (unknown) for every pair. force and nxf are
   // only resized, not cleared: the first evaluation writes them for every
-  // pair (apart ones are cleared, as overlap >= 0; touching ones stored
-  // whenever results are, which the last step of every run does), so no one
-  // reads the old list's values; clearing them cost a pass of 48 B per pair
-  // per rebuild. Grown to exactly the list's size, as assign did: resize
-  // alone doubles the capacity whenever it grows, which took the soft
-  // anchor from 790 to 1 009 B per particle over 20 000 steps.
+  // pair that anyone reads (the last step of every run stores them all).
+  // Grown to exactly the list's size: a plain resize doubles the capacity
+  // whenever it grows, which the memory per particle would show.
   void resize_results() {
     for (std::vector<Vec3>* r : {&force, &nxf}) {
       if (r->capacity() < a.size()) r->reserve(a.size());

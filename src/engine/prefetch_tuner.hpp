@@ -1,29 +1,19 @@
 #pragma once
 // Whether the pair loop prefetches the particles' data ahead of itself
 // (PairKernelArgs::prefetch), decided by timing the pair loop both ways on
-// the bed at hand. The prefetch changes no bit, only the speed, and below
-// ~200 000 particles whether it pays depends on the bed, the CPU and the
-// machine's load more than on the particle count (docs/performance.md,
-// "The pair loop's prefetch"): in-process it made the pair loop 1.16x
-// faster on the 27 000-particle soft anchor on AMD Zen 3 but 1-4 % slower
-// there on AMD Zen 5; on Zen 5 the trials below measured 0.97-1.17x on the
-// anchors and a 22 000-particle wedge (1.20x on that wedge with the other
-// core busy), and 1.25-1.36x at 200 000 particles. A threshold on the
-// particle count, the rule before, had to be guessed per CPU.
+// the bed at hand. The prefetch changes no bit, only the speed, and whether
+// it pays depends on the bed, the CPU and the machine's load more than on
+// the particle count, so no fixed threshold fits (docs/performance.md,
+// "The pair loop").
 //
 // A trial first lets kBlock pair loops pass untimed (the first ones after a
-// restore run on cold caches and fresh pages), then times
-// kBlocks blocks of kBlock pair loops, with and without the prefetch in the
-// order on, off, off, on, on, off, ... (so that a steady drift of the
-// machine's speed weighs on both alike), and keeps the faster by their
-// summed times (alternating blocks share the machine's slow and fast
-// phases, which on a VM last seconds to minutes). A new trial follows
-// every kRetuneAfter pair loops (the bed's packing and memory order drift),
-// and the engine starts one whenever it restores a state. Not after every
-// re-sort: a large bed re-sorts every ~200 steps, and a trial there costs
-// half its timed loops at the slower setting (on 200 000 particles ~30 %
-// slower without the prefetch: an estimated ~5 % of the pair loop's time
-// if repeated that often, against ~0.1 % every kRetuneAfter loops).
+// restore run on cold caches), then times kBlocks blocks of kBlock pair
+// loops in the order on, off, off, on, on, off, ... (so that a steady drift
+// of the machine's speed weighs on both alike) and keeps the faster by
+// their summed times. A new trial follows every kRetuneAfter pair loops
+// (the bed's packing and memory order drift), and the engine starts one
+// whenever it restores a state; not after every re-sort, which would spend
+// a large share of the loops at the slower setting.
 namespace shz {
 
 class PrefetchTuner {

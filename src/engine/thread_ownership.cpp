@@ -68,7 +68,7 @@ void ThreadOwnership::assign_pairs(const PairList& pl) {
     const std::int32_t g = pl.generator(q);
     if (g < last_g) {
       // Not in generator order (a restored list the engine did not build):
-      // thread 0 evaluates every pair (Engine::forces_body).
+      // thread 0 evaluates every pair (Engine::pair_loop).
       ordered = false;
       pair_cut.assign(tn + 1, np);
       pair_cut[0] = 0;
