@@ -47,29 +47,6 @@ void Engine::ensure_team() {
   if (!own_.valid(tn)) own_.build(st_.pairs, static_cast<long>(st_.p.size()), tn);
 }
 
-void Engine::wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const {
-  const Particles& p = st_.p;
-  WallKernelArgs a;
-  a.walls = &walls_;
-  a.x = p.x.data();
-  a.v = p.v.data();
-  a.w = p.w.data();
-  a.radius = p.radius.data();
-  a.motion = p.motion.data();
-  a.species = p.species.data();
-  a.table = table_.size() > 0 ? &table_.wall(0) : nullptr;
-  a.n_species = table_.size();
-  a.dt = wall_dt;
-  a.p0 = p0;
-  a.p1 = p1;
-  for (int wi = 0; wi < walls_.count(); ++wi) {
-    a.wall = wi;
-    a.history = p.wall_history[wi].data();
-    a.out = &out[wi];
-    kernels_.wall(a);
-  }
-}
-
 void Engine::ensure_forces() {
   if (st_.have_forces) return;
   if (st_.need_rebuild) rebuild();
@@ -351,7 +328,7 @@ void Engine::particle_loop(int tid, bool owned, long p0, long p1, const ForceSte
   ThreadScratch& ts = scratch_[tid];
   // Each wall's contacts are listed in particle order.
   std::array<WallContacts, kMaxWalls>& wc = ts.walls;
-  wall_contacts(p0, p1, fs.wall_dt, wc);
+  wall_contacts(kernels_.wall, walls_, p, table_, fs.wall_dt, p0, p1, wc);
   std::array<long, kMaxWalls> next{};  // per wall: its next contact
   const RotZ spin = drift_next ? RotZ::angle(st_.glued_omega * dt) : RotZ{};
   double local_max_d2 = 0;
@@ -422,26 +399,7 @@ void Engine::particle_loop(int tid, bool owned, long p0, long p1, const ForceSte
 }
 
 double Engine::wall_seconds_per_step(int reps) const {
-  // The particle loop's wall part: the same kernel, into scratch lists, none
-  // of the state written. The sum keeps the compiler from dropping the work.
-  const long n = static_cast<long>(st_.p.size());
-  std::vector<std::array<WallContacts, kMaxWalls>> scratch(static_cast<std::size_t>(omp_get_max_threads()));
-  double sink = 0;
-  const double t0 = omp_get_wtime();
-  for (int r = 0; r < reps; ++r) {
-#pragma omp parallel reduction(+ : sink)
-    {
-      const int tid = omp_get_thread_num(), tn = omp_get_num_threads();
-      std::array<WallContacts, kMaxWalls>& wc = scratch[tid];
-      wall_contacts(n * tid / tn, n * (tid + 1) / tn, cfg_.dt, wc);
-      for (int wi = 0; wi < walls_.count(); ++wi)
-        for (long e = 0; e < wc[wi].n; ++e) sink += wc[wi].out[WallContacts::FZ][e] + wc[wi].out[WallContacts::TZ][e];
-    }
-  }
-  const double t = omp_get_wtime() - t0;
-  volatile double keep = sink;
-  (void)keep;
-  return reps > 0 ? t / reps : 0.0;
+  return wall_contacts_seconds(kernels_.wall, walls_, st_.p, table_, cfg_.dt, reps);
 }
 
 std::size_t Engine::memory_bytes() const {

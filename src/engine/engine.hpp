@@ -136,8 +136,6 @@ class Engine {
   // The first half of a step for particle i; returns its squared
   // displacement since the last rebuild.
   double open_step(long i, double dt, double h, const RotZ& spin);
-  // The wall kernel (engine/wall_kernel.hpp) for particles [p0, p1) and every wall, into out.
-  void wall_contacts(long p0, long p1, double wall_dt, std::array<WallContacts, kMaxWalls>& out) const;
 
   WallSet walls_;
   Wedge wedge_;

@@ -16,6 +16,7 @@
 #include "contact/pair_params.hpp"
 #include "core/vec3.hpp"
 #include "engine/pair_kernel.hpp"
+#include "engine/particles.hpp"
 #include "geometry/walls.hpp"
 
 namespace shz {
@@ -59,6 +60,15 @@ struct WallKernelArgs {
 using WallKernelFn = void (*)(const WallKernelArgs&);
 // The wall kernel of the same width as pair kernel k (resolved, not Auto).
 WallKernelFn wall_kernel_function(PairKernel k);
+
+// fn on particles [p0, p1) of p against every wall, out[w] for wall w
+// (table: the pair table's wall parameters; springs advanced by dt).
+void wall_contacts(WallKernelFn fn, const WallSet& walls, const Particles& p, const PairTable& table, double dt,
+                   long p0, long p1, std::array<WallContacts, kMaxWalls>& out);
+// Seconds per call of wall_contacts over all of p, split over the current
+// thread team as the engine splits it, replayed `reps` times; nothing written.
+double wall_contacts_seconds(WallKernelFn fn, const WallSet& walls, const Particles& p, const PairTable& table,
+                             double dt, int reps);
 
 void wall_forces_w1(const WallKernelArgs& g);
 void wall_forces_w2(const WallKernelArgs& g);
