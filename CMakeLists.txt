@@ -68,8 +68,9 @@ shz_layer(engine DEPS shz_geometry)
 shz_layer(setup DEPS shz_engine)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
+shz_layer(run DEPS shz_io)
 find_package(ZLIB REQUIRED)  # the study archive gzips the fields (src/cli/study_archive.cpp)
-shz_layer(cli DEPS shz_io CLI11::CLI11 ZLIB::ZLIB)
+shz_layer(cli DEPS shz_run CLI11::CLI11 ZLIB::ZLIB)
 # The source's commit, for --version, bench beds and run results
 # (src/io/source_version.hpp); refreshed at every build.
 add_custom_target(shz_source_version
@@ -101,7 +102,7 @@ include(GoogleTest)
 # translation unit, where GCC notes each wide vector argument's ABI.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/core/test_simd_pack.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # One test executable per layer so a layer's tests build on their own.
-foreach(layer core contact geometry engine setup analysis io cli)
+foreach(layer core contact geometry engine setup analysis io run cli)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${layer}/*.cpp)
   if(tsrcs)
     add_executable(test_${layer} ${tsrcs})

@@ -31,9 +31,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/bed_preparation.hpp"
-#include "cli/lammps_export.hpp"
-#include "cli/model.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/lammps_export.hpp"
+#include "run/model.hpp"
 #include "contact/contact_law.hpp"
 #include "core/constants.hpp"
 #include "core/rng.hpp"
@@ -172,19 +172,19 @@ struct Timing {
 };
 
 struct Prepared {
-  cli::Model model;
+  run::Model model;
   DataBundle state;           // engine state at the start of shearing
   long particles = 0, glued_rotating = 0, glued_still = 0;
   long settle_steps = 0;
   double settle_time = 0, settle_measure = 0, settle_seconds = 0, filling_height = 0;
 };
 
-Engine make_engine(const cli::Model& m) { return cli::make_engine(m); }
+Engine make_engine(const run::Model& m) { return run::make_engine(m); }
 
 Prepared prepare(const Options& o) {
   Prepared p;
-  p.model = cli::build_model(io::load_default_config(o.overrides));
-  const cli::PreparedBed b = cli::prepare_bed(p.model, o.settle_energy);
+  p.model = run::build_model(io::load_default_config(o.overrides));
+  const run::PreparedBed b = run::prepare_bed(p.model, o.settle_energy);
   p.state = b.state;
   p.particles = b.particles;
   p.glued_rotating = b.glued_rotating;
@@ -211,8 +211,8 @@ double translational_ke(const Particles& p) {
   return k;
 }
 
-Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, int threads, long steps,
-                RunInfo* info, Engine (*make)(const cli::Model&)) {
+Timing time_run(const Options& o, const run::Model& m, const DataBundle& state, int threads, long steps,
+                RunInfo* info, Engine (*make)(const run::Model&)) {
   omp_set_num_threads(threads);
   Timing t;
   t.threads = threads;
@@ -257,9 +257,9 @@ Timing time_run(const Options& o, const cli::Model& m, const DataBundle& state, 
 // Full cell: 12 rotated copies of the settled wedge (particles only; contact
 // histories start from zero, as they do in LAMMPS reading the data file).
 
-const cli::Model* g_full_model = nullptr;
+const run::Model* g_full_model = nullptr;
 
-Engine make_full_engine(const cli::Model& m) {
+Engine make_full_engine(const run::Model& m) {
   Wedge full;  // 2 pi: no periodicity
   WallSet w = m.cell.walls();  // floor, outer cylinder, inner cylinder at r_in (now a real wall)
   return Engine(Particles{}, w, full, m.table, m.engine_config());
@@ -318,7 +318,7 @@ int main(int argc, char** argv) {
   const double load0 = load_average();
   if (!o.json) std::cerr << "bench_shear_cell: inserting and settling the quick preset on " << all << " threads...\n";
   Prepared p = prepare(o);
-  const cli::Model& m = p.model;
+  const run::Model& m = p.model;
   if (!o.json) {
     std::cerr << "bench_shear_cell: settled in " << p.settle_steps << " steps (" << p.settle_time << " s simulated, "
               << p.settle_seconds << " s wall), KE/(m g d) = " << p.settle_measure
@@ -338,9 +338,9 @@ int main(int argc, char** argv) {
   Prepared fp;
   if (o.full_cell || !o.lammps_file.empty()) {
     int copies = 0;
-    const DataBundle full = cli::replicate_to_full_cell(m, p.state, copies);
+    const DataBundle full = run::replicate_to_full_cell(m, p.state, copies);
     if (!o.lammps_file.empty())
-      cli::write_lammps_data(o.lammps_file, m, full,
+      run::write_lammps_data(o.lammps_file, m, full,
                              "LAMMPS data file from bench_shear_cell: quick-preset wedge settled by shearzone, replicated to the full cell");
     if (o.full_cell) {
       g_full_model = &m;

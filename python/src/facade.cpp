@@ -3,8 +3,8 @@
 #include <omp.h>
 
 #include "cli/commands.hpp"
-#include "cli/contact_collision.hpp"
-#include "cli/simulation.hpp"
+#include "run/contact_collision.hpp"
+#include "run/simulation.hpp"
 
 namespace shz::py {
 
@@ -14,26 +14,26 @@ SimConfig load_config(const std::string& path, const std::vector<std::string>& s
 
 int run_config(const std::string& path, const std::vector<std::string>& sets, const std::string& out,
                int threads, bool force, bool quiet) {
-  return cli::run_simulation(load_config(path, sets), cli::RunRequest{out, threads, force, quiet});
+  return run::run_simulation(load_config(path, sets), run::RunRequest{out, threads, force, quiet});
 }
 
 int resume_run(const std::string& dir, const std::vector<std::string>& sets, int threads, bool quiet) {
-  return cli::resume_simulation(dir, sets, cli::RunRequest{dir, threads, false, quiet});
+  return run::resume_simulation(dir, sets, run::RunRequest{dir, threads, false, quiet});
 }
 
 std::string contact_json(const std::string& path, const std::vector<std::string>& sets, const std::string& species,
                          double speed, double target_e) {
-  const cli::ContactReport r = cli::head_on_contact(load_config(path, sets), cli::ContactRequest{species, speed, target_e});
-  return cli::contact_json(r).dump(2);
+  const run::ContactReport r = run::head_on_contact(load_config(path, sets), run::ContactRequest{species, speed, target_e});
+  return run::contact_json(r).dump(2);
 }
 
-Cell::Cell(const SimConfig& config, int threads) : m_(cli::build_model(config)) {
+Cell::Cell(const SimConfig& config, int threads) : m_(run::build_model(config)) {
   // As run_simulation: the request's threads, else run.threads, else OpenMP's default.
   if (threads > 0) omp_set_num_threads(threads);
   else if (config.run.threads > 0) omp_set_num_threads(config.run.threads);
   threads_ = omp_get_max_threads();
-  bed_ = cli::prepare_bed(m_);
-  e_ = std::make_unique<Engine>(cli::make_engine(m_));
+  bed_ = run::prepare_bed(m_);
+  e_ = std::make_unique<Engine>(run::make_engine(m_));
   e_->restore(bed_.state);
   bed_.state = {};
   omega_ = m_.omega;

@@ -2,16 +2,16 @@
 // The C++ side of the Python package, kept apart from pybind11 so that it
 // holds no Python types: what the bindings (module.cpp) may reach of the
 // engine goes through here, and only through the public Model/Engine API
-// (cli::build_model, cli::make_engine, cli::prepare_bed, Engine::run,
-// Engine::particles, ShearCell::set_disk_omega, cli::run_simulation), so the
+// (run::build_model, run::make_engine, run::prepare_bed, Engine::run,
+// Engine::particles, ShearCell::set_disk_omega, run::run_simulation), so the
 // engine can change behind it.
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "cli/bed_preparation.hpp"
-#include "cli/model.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/model.hpp"
 #include "engine/engine.hpp"
 
 namespace shz::py {
@@ -46,11 +46,11 @@ class Cell {
   // config's constant speed.
   double disk_angle() const { return angle_; }
 
-  const cli::Model& model() const { return m_; }
+  const run::Model& model() const { return m_; }
   const Engine& engine() const { return *e_; }
   Engine& engine_mut() { return *e_; }
   // The preparation's figures (its state is moved into the engine: empty).
-  const cli::PreparedBed& bed() const { return bed_; }
+  const run::PreparedBed& bed() const { return bed_; }
   long shear_steps_done() const { return e_->steps() - start_step_; }
   int threads() const { return threads_; }
 
@@ -64,9 +64,9 @@ class Cell {
   // The arrays' addresses; with ids_, the particle order.
   std::vector<const void*> layout() const;
 
-  cli::Model m_;
+  run::Model m_;
   std::unique_ptr<Engine> e_;
-  cli::PreparedBed bed_;
+  run::PreparedBed bed_;
   double omega_ = 0;
   double angle_ = 0;
   long start_step_ = 0;

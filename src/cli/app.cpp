@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/simulation.hpp"
+#include "run/simulation.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
 #include "io/source_version.hpp"
@@ -27,22 +27,22 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : kExitBadInput;
+    return rc == 0 ? 0 : run::kExitBadInput;
   }
   try {
     return reg.run();
   } catch (const io::LockBusy& e) {  // another process owns the directory: nothing was done
     std::cerr << "shearzone: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run::kExitBadInput;
   } catch (const io::ConfigError& e) {
     std::cerr << "shearzone: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run::kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "shearzone: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "shearzone: error: " << e.what() << "\n";
-    return kExitFailure;
+    return run::kExitFailure;
   }
 }
 

@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/bed_preparation.hpp"
+#include "run/bed_preparation.hpp"
 #include "cli/commands.hpp"
-#include "cli/lammps_export.hpp"
-#include "cli/model.hpp"
-#include "cli/simulation.hpp"
+#include "run/lammps_export.hpp"
+#include "run/model.hpp"
+#include "run/simulation.hpp"
 #include "engine/engine.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
@@ -57,7 +57,7 @@ std::string bed_hash(const SimConfig& c) {
   return io::config_hash(k);
 }
 
-PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
+run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {
   const std::string hash = bed_hash(m.config);
   loaded = false;
   if (!o.state.empty() && fs::exists(o.state)) {
@@ -66,7 +66,7 @@ PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
     if (it == b.attrs.end() || it->second != hash)
       throw std::invalid_argument("--state " + o.state +
                                   " holds a bed prepared under another configuration; delete it or name another file");
-    PreparedBed p = load_bed_info(b);
+    run::PreparedBed p = run::load_bed_info(b);
     p.state = b.extract_prefixed("state");
     loaded = true;
     return p;
@@ -79,12 +79,12 @@ PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
     ex << "KE/(m g d) " << std::scientific << measure;
     progress.update(t, ex.str());
   };
-  PreparedBed p = prepare_bed(m, 0.0, show);
+  run::PreparedBed p = run::prepare_bed(m, 0.0, show);
   progress.finish();
   if (!o.state.empty()) {
     DataBundle b;
     b.insert_prefixed("state", p.state);
-    store_bed_info(b, p);
+    run::store_bed_info(b, p);
     b.attrs["bench/bed_hash"] = hash;
     b.attrs["bench/config"] = io::resolved_config_toml(m.config);
     io::write_bundle_h5(o.state, b);
@@ -104,7 +104,7 @@ int run_bench(const BenchOptions& o) {
   if (o.steps < 0) throw std::invalid_argument("--steps must be >= 0 (got " + std::to_string(o.steps) + ")");
   if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + std::to_string(o.threads) + ")");
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
-  Model m = build_model(c);  // bad input fails here, before anything runs or is written
+  run::Model m = run::build_model(c);  // bad input fails here, before anything runs or is written
   if (!o.kernel.empty()) {
     try {
       m.pair_kernel = parse_supported_pair_kernel(o.kernel);
@@ -121,7 +121,7 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
   bool loaded = false;
-  const PreparedBed bed = obtain_bed(m, o, loaded);
+  const run::PreparedBed bed = obtain_bed(m, o, loaded);
   // A cached bed is reused whatever code prepared it (it is what makes
   // timings of two commits comparable); but its settling, and so the digests
   // after shearing, are that code's. (--json: bed.prepared_by.)
@@ -131,14 +131,14 @@ int run_bench(const BenchOptions& o) {
               << "; digests can differ from those of a bed prepared now (delete the file to prepare it again)\n";
   if (!o.lammps.empty()) {
     int copies = 1;
-    const DataBundle full = replicate_to_full_cell(m, bed.state, copies);
-    write_lammps_data(o.lammps, m, full,
+    const DataBundle full = run::replicate_to_full_cell(m, bed.state, copies);
+    run::write_lammps_data(o.lammps, m, full,
                       "LAMMPS data file from shearzone bench: " + c.source + ", settled" +
                           (copies > 1 ? ", replicated " + std::to_string(copies) + "x to the full cell" : ""));
     if (!o.json) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
   }
 
-  Engine e = make_engine(m);
+  Engine e = run::make_engine(m);
   e.restore(bed.state);
   if (o.steps > 0 && e.profile().tunes()) {
     // The prefetch's timing trial (engine/prefetch_tuner.hpp) runs here,
@@ -159,7 +159,7 @@ int run_bench(const BenchOptions& o) {
   e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
   // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
-  // cli/simulation.cpp): the last step of each run() stores every pair's
+  // run/simulation.cpp): the last step of each run() stores every pair's
   // results, so the benchmark stores as often as a real run does.
   const bool tty = !o.json && isatty(fileno(stderr));
   io::ProgressOptions po;

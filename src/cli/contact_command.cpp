@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/contact_collision.hpp"
+#include "run/contact_collision.hpp"
 #include "io/config_loader.hpp"
 
 namespace shz::cli {
@@ -13,16 +13,16 @@ namespace shz::cli {
 namespace {
 struct ContactOptions {
   std::string config;
-  ContactRequest request;
+  run::ContactRequest request;
   std::vector<std::string> sets;
   bool json = false;
 };
 
 int run_contact(const ContactOptions& o) {
-  const ContactRequest& q = o.request;
-  const ContactReport r = head_on_contact(config_or_quick_preset(o.config, o.sets), q);
+  const run::ContactRequest& q = o.request;
+  const run::ContactReport r = run::head_on_contact(config_or_quick_preset(o.config, o.sets), q);
   if (o.json) {
-    std::cout << contact_json(r).dump(2) << "\n";
+    std::cout << run::contact_json(r).dump(2) << "\n";
     return 0;
   }
   std::cout << std::setprecision(6);

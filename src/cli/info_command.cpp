@@ -10,9 +10,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "cli/calibration.hpp"
+#include "run/calibration.hpp"
 #include "cli/commands.hpp"
-#include "cli/model.hpp"
+#include "run/model.hpp"
 #include "contact/restitution_theory.hpp"
 #include "core/constants.hpp"
 #include "io/config_loader.hpp"
@@ -33,7 +33,7 @@ struct InfoOptions {
 
 // Settling is not known in advance; the estimate is the free fall of the
 // insertion column at the damped terminal speed plus the minimum settle time.
-double estimate_settle_time(const Model& m) {
+double estimate_settle_time(const run::Model& m) {
   double vol = 0;
   vol += m.counts.A * kPi / 6 * std::pow(m.species[0].diameter, 3);
   vol += m.counts.B * kPi / 6 * std::pow(m.species[1].diameter, 3);
@@ -108,7 +108,7 @@ int run_dir_info(const InfoOptions& o) {
 int run_info(const InfoOptions& o) {
   if (!o.config.empty() && std::filesystem::is_directory(o.config)) return run_dir_info(o);
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
-  const Model m = build_model(c);
+  const run::Model m = run::build_model(c);
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const int threads = omp_get_max_threads();
   const Species& B = m.species[1];
@@ -121,8 +121,8 @@ int run_info(const InfoOptions& o) {
   const long settle_steps = std::lround(settle_t / m.dt);
   const long shear_steps = m.shear_steps();
   const double ps = static_cast<double>(m.counts.total()) * (settle_steps + shear_steps);
-  Calibration cal;
-  if (!o.no_calibration) cal = calibrate(m);
+  run::Calibration cal;
+  if (!o.no_calibration) cal = run::calibrate(m);
   const double wall = cal.particle_steps_per_second > 0 ? ps / cal.particle_steps_per_second : 0;
   const double mem = cal.bytes_per_particle * m.counts.total();
   if (o.json) {

@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/simulation.hpp"
+#include "run/simulation.hpp"
 #include "io/config_loader.hpp"
 
 namespace shz::cli {
@@ -30,8 +30,8 @@ void add_run_commands(CLI::App& app, CommandRegistry& reg) {
   run->callback([o, &reg]() {
     reg.action = [o]() {
       const SimConfig c = config_or_quick_preset(o->config, o->sets);
-      RunRequest r{o->out, o->threads, o->force, o->quiet};
-      return run_simulation(c, r);
+      run::RunRequest r{o->out, o->threads, o->force, o->quiet};
+      return run::run_simulation(c, r);
     };
   });
 
@@ -43,8 +43,8 @@ void add_run_commands(CLI::App& app, CommandRegistry& reg) {
   res->add_flag("--quiet,-q", ro->quiet, "no live progress line");
   res->callback([ro, &reg]() {
     reg.action = [ro]() {
-      RunRequest r{ro->out, ro->threads, false, ro->quiet};
-      return resume_simulation(ro->out, ro->sets, r);
+      run::RunRequest r{ro->out, ro->threads, false, ro->quiet};
+      return run::resume_simulation(ro->out, ro->sets, r);
     };
   });
 }

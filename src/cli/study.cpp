@@ -17,8 +17,8 @@
 #include <thread>
 
 #include "cli/commands.hpp"
-#include "cli/model.hpp"
-#include "cli/simulation.hpp"
+#include "run/model.hpp"
+#include "run/simulation.hpp"
 #include "io/config_loader.hpp"
 #include "io/config_text.hpp"
 #include "io/json_io.hpp"
@@ -397,7 +397,7 @@ std::vector<StudyCase> enumerate_cases(const StudySpec& s) {
     for (StudyCase& c : out) {
       std::string fp;
       try {
-        fp = model_fingerprint(io::load_config_file(s.base_path, c.overrides));
+        fp = run::model_fingerprint(io::load_config_file(s.base_path, c.overrides));
       } catch (const std::exception&) {
         continue;
       }
@@ -459,7 +459,7 @@ SimConfig case_config(const StudySpec& s, const StudyCase& c) {
 CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale) {
   const SimConfig wanted = case_config(s, c);
   try {
-    (void)build_model(wanted);
+    (void)run::build_model(wanted);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(case_context(s, c) + ": " + e.what());
   }
@@ -520,7 +520,7 @@ CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale) {
 
 double case_cost(const StudySpec& s, const StudyCase& c) {
   try {
-    const Model m = build_model(case_config(s, c));
+    const run::Model m = run::build_model(case_config(s, c));
     // Settling as `shearzone info` estimates it: the free fall of the
     // insertion column at the damped terminal speed (0.1 m/s), at least
     // prepare.settle_min_time.
@@ -632,13 +632,13 @@ void add_study_command(CLI::App& app, CommandRegistry& reg) {
       if (o->list) return list_cases(s, cases);
       if (o->collect) {
         study::collect(s, cases, !o->no_plot);
-        return kExitOk;
+        return run::kExitOk;
       }
       if (o->slurm) {
         for (const auto& k : cases) (void)study::plan_case(s, k, true);  // every config loads
         const std::string path = study::write_slurm(s, cases, study::self_exe());
         (void)path;
-        return kExitOk;
+        return run::kExitOk;
       }
       if (o->case_index >= 0) return study::run_case_index(s, cases, o->case_index, o->threads, o->restart_stale);
       study::LocalOptions lo;

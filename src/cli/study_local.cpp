@@ -31,7 +31,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/simulation.hpp"
+#include "run/simulation.hpp"
 #include "cli/study.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
@@ -203,7 +203,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
     setpgid(0, 0);
     if (widen) sched_setaffinity(0, sizeof all_cpus, &all_cpus);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(kExitInterrupted);
+    if (getppid() != parent) _exit(run::kExitInterrupted);
     struct sigaction dfl {};
     dfl.sa_handler = SIG_DFL;
     sigemptyset(&dfl.sa_mask);
@@ -355,7 +355,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
     std::fprintf(stderr, "study: all %zu cases of %s are finished\n", n, s.out.c_str());
     study_log(s, "all cases finished; collecting");
     collect(s, cases, o.plot);
-    return kExitOk;
+    return run::kExitOk;
   }
   const std::string exe = self_exe();
   const int cpus = available_cpus();
@@ -490,12 +490,12 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
       ch.lock.reset();
       const StudyCase& c = cases[ch.k];
-      const int code = r < 0 ? kExitFailure : WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      const int code = r < 0 ? run::kExitFailure : WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       const std::string dur = io::format_duration(now_s() - ch.t_start);
       const bool done = code == 0 && case_state(case_dir(s, c)) == CaseState::Finished;
       // Exit 2 with the case directory held by someone else: the child found
       // it taken between the check above and its start.
-      const io::LockProbe taken = code == kExitBadInput ? case_dir_lock(s, c) : io::LockProbe{};
+      const io::LockProbe taken = code == run::kExitBadInput ? case_dir_lock(s, c) : io::LockProbe{};
       if (taken.state == io::LockProbe::Held) {
         cost_done += cost[ch.k];
         ++busy;
@@ -507,7 +507,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
         session_done += cost[ch.k] * (1.0 - ch.f0);
         study_log(s, "finished case " + std::to_string(c.index) + " " + c.name + " in " + dur);
         prog.event("study: finished " + c.name + " in " + dur + "; " + status());
-      } else if (code == kExitInterrupted || (g_sig_count.load() > 0 && code > 128)) {
+      } else if (code == run::kExitInterrupted || (g_sig_count.load() > 0 && code > 128)) {
         ++interrupted_cases;
         study_log(s, "interrupted case " + std::to_string(c.index) + " " + c.name);
         prog.event("study: interrupted " + c.name + " after " + dur + " (resumes on the next run)");
@@ -534,7 +534,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
                  "study: interrupted after %s with %zu/%zu cases finished; rerun 'shearzone study %s%s' to resume\n",
                  elapsed.c_str(), finished, n, s.file.c_str(), "");
     study_log(s, "stopped: " + std::to_string(finished) + "/" + std::to_string(n) + " finished");
-    return kExitInterrupted;
+    return run::kExitInterrupted;
   }
   std::fprintf(stderr, "study: %zu/%zu cases finished in %s%s\n", finished, n, elapsed.c_str(),
                failed ? (", " + std::to_string(failed) + " failed").c_str() : "");
@@ -548,9 +548,9 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
     std::string names;
     for (const auto& x : failed_names) names += (names.empty() ? "" : ", ") + x;
     std::fprintf(stderr, "study: failed cases: %s (logs in %s/logs/)\n", names.c_str(), s.out.c_str());
-    return kExitFailure;
+    return run::kExitFailure;
   }
-  return kExitOk;
+  return run::kExitOk;
 }
 
 int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int index, int threads,
@@ -563,7 +563,7 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   if (c.same_as >= 0) {
     std::fprintf(stderr, "study: case %d (%s) has the model of case %d (%s) and shares its run; nothing to do\n",
                  index, c.name.c_str(), c.same_as, cases[static_cast<std::size_t>(c.same_as)].name.c_str());
-    return kExitOk;
+    return run::kExitOk;
   }
   if (threads <= 0) {
     if (const char* e = std::getenv("SLURM_CPUS_PER_TASK")) threads = std::max(0, std::atoi(e));
@@ -574,7 +574,7 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   if (lock.busy) {
     std::fprintf(stderr, "study: case %d (%s) is being run by %s; nothing to do\n", index, c.name.c_str(),
                  lock.holder.describe().c_str());
-    return kExitOk;
+    return run::kExitOk;
   }
   const CasePlan p = plan_case(s, c, restart_stale);
   const std::string dir = case_dir(s, c);
@@ -583,27 +583,27 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   if (p.action == CasePlan::Skip) {
     std::fprintf(stderr, "study: case %d/%zu %s is finished; nothing to do\n", index, cases.size(), c.name.c_str());
     archive_case(s, c);
-    return kExitOk;
+    return run::kExitOk;
   }
   const char* what = p.action == CasePlan::Resume ? "resuming" : "starting";
   std::fprintf(stderr, "study: case %d/%zu %s: %s%s in %s\n", index, cases.size(), c.name.c_str(), what,
                p.note.empty() ? "" : (" (" + p.note + ")").c_str(), dir.c_str());
   study_log(s, std::string(what) + " case " + std::to_string(index) + " " + c.name + job);
-  RunRequest req{dir, threads, p.action == CasePlan::Fresh, false};
+  run::RunRequest req{dir, threads, p.action == CasePlan::Fresh, false};
   int rc;
   try {
     if (p.action == CasePlan::Resume) {
-      rc = resume_simulation(dir, p.resume_sets, req);
+      rc = run::resume_simulation(dir, p.resume_sets, req);
     } else {
       SimConfig cfg = io::load_config_file(s.base_path, c.overrides);
-      rc = run_simulation(cfg, req);
+      rc = run::run_simulation(cfg, req);
     }
   } catch (const io::LockBusy& e) {  // a run or resume started by hand on the case directory
     std::fprintf(stderr, "study: case %d (%s): %s; nothing to do\n", index, c.name.c_str(), e.what());
-    return kExitOk;
+    return run::kExitOk;
   }
   study_log(s, "case " + std::to_string(index) + " " + c.name + " exit " + std::to_string(rc) + job);
-  if (rc == kExitOk) archive_case(s, c);
+  if (rc == run::kExitOk) archive_case(s, c);
   return rc;
 }
 

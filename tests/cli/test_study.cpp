@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "cli/model.hpp"
+#include "run/model.hpp"
 #include "cli/study.hpp"
 #include "cli/study_fits.hpp"
 #include "cli_harness.hpp"
@@ -398,9 +398,9 @@ TEST(StudyFile, ProtocolSeedsByCaseAndIdenticalModelsRunOnce) {
   EXPECT_EQ(shared, expected);
   // Different models stay apart: A at E = 5 MPa, or A at mu = 0.2.
   const auto cfg = [&](const st::StudyCase& c) { return io::load_config_file(s.base_path, c.overrides); };
-  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[28])));  // E_hard_mu_real_X0
-  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[42])));  // E_real_mu_hard_X0
-  EXPECT_NE(cli::model_fingerprint(cfg(cases[0])), cli::model_fingerprint(cfg(cases[1])));   // another seed
+  EXPECT_NE(run::model_fingerprint(cfg(cases[0])), run::model_fingerprint(cfg(cases[28])));  // E_hard_mu_real_X0
+  EXPECT_NE(run::model_fingerprint(cfg(cases[0])), run::model_fingerprint(cfg(cases[42])));  // E_real_mu_hard_X0
+  EXPECT_NE(run::model_fingerprint(cfg(cases[0])), run::model_fingerprint(cfg(cases[1])));   // another seed
   for (const char* f : {"configs/study-protocol-full.toml", "configs/study-protocol-restitution.toml"}) {
     const st::StudySpec o = st::load_study(source(f), out);
     for (const auto& c : st::enumerate_cases(o)) EXPECT_EQ(st::plan_case(o, c, false).action, st::CasePlan::Fresh) << f;

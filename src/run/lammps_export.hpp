@@ -4,10 +4,10 @@
 // LAMMPS variables, so that both codes time the same particles.
 #include <string>
 
-#include "cli/model.hpp"
+#include "run/model.hpp"
 #include "core/data_bundle.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 // A periodic wedge's state turned into the full cell: 360/alpha rotated copies
 // of its particles (contact histories start from zero, as they do in a peer
@@ -22,4 +22,4 @@ DataBundle replicate_to_full_cell(const Model& m, const DataBundle& state, int& 
 // explains the mapping). Throws std::runtime_error if a file cannot be written.
 void write_lammps_data(const std::string& file, const Model& m, const DataBundle& full, const std::string& title);
 
-}  // namespace shz::cli
+}  // namespace shz::run

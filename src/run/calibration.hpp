@@ -1,8 +1,8 @@
 #pragma once
 // A short timing run on this machine, for wall-time estimates (`info`).
-#include "cli/model.hpp"
+#include "run/model.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct Calibration {
   double particle_steps_per_second = 0;
@@ -16,4 +16,4 @@ struct Calibration {
 // like the settled bed) with at most `max_particles` particles.
 Calibration calibrate(const Model& m, long max_particles = 4000, long steps = 300);
 
-}  // namespace shz::cli
+}  // namespace shz::run

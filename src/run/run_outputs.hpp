@@ -8,15 +8,15 @@
 
 #include "analysis/coarse_grainer.hpp"
 #include "analysis/window_series.hpp"
-#include "cli/analysis_outputs.hpp"
-#include "cli/model.hpp"
+#include "run/analysis_outputs.hpp"
+#include "run/model.hpp"
 #include "core/data_bundle.hpp"
 #include "engine/engine.hpp"
 #include "io/csv_writer.hpp"
 #include "io/run_directory.hpp"
 #include "io/vtu_writer.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 void write_resolved_config(const io::RunDirectory& dir, const SimConfig& c);
 
@@ -51,4 +51,4 @@ class RunOutputs {
   AnalysisContext ctx_;
 };
 
-}  // namespace shz::cli
+}  // namespace shz::run

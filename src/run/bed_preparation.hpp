@@ -7,10 +7,10 @@
 #include <functional>
 #include <string>
 
-#include "cli/model.hpp"
+#include "run/model.hpp"
 #include "core/data_bundle.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct PreparedBed {
   DataBundle state;            // Engine::save() at the start of shearing
@@ -36,4 +36,4 @@ PreparedBed prepare_bed(const Model& m, double settle_energy = 0,
 void store_bed_info(DataBundle& b, const PreparedBed& p);
 PreparedBed load_bed_info(const DataBundle& b);
 
-}  // namespace shz::cli
+}  // namespace shz::run

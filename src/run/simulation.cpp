@@ -1,4 +1,4 @@
-#include "cli/simulation.hpp"
+#include "run/simulation.hpp"
 
 #include <omp.h>
 #include <unistd.h>
@@ -13,10 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/calibration.hpp"
-#include "cli/model.hpp"
-#include "cli/run_outputs.hpp"
-#include "cli/snapshot_builder.hpp"
+#include "run/calibration.hpp"
+#include "run/model.hpp"
+#include "run/run_outputs.hpp"
+#include "run/snapshot_builder.hpp"
 #include "core/rng.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
@@ -26,7 +26,7 @@
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 namespace fs = std::filesystem;
 
@@ -497,4 +497,4 @@ int resume_simulation(const std::string& path, const std::vector<std::string>& o
   });
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,4 +1,4 @@
-#include "cli/analysis_outputs.hpp"
+#include "run/analysis_outputs.hpp"
 
 #include <cmath>
 
@@ -12,7 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "io/bundle_h5.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 namespace {
 // JSON has no NaN: failed fits are written as null.
@@ -118,4 +118,4 @@ nlohmann::json write_analysis_outputs(const io::RunDirectory& dir, const CoarseG
   return j;
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,4 +1,4 @@
-#include "cli/model.hpp"
+#include "run/model.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -9,7 +9,7 @@
 #include "io/config_loader.hpp"
 #include "setup/materials.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 Model build_model(const SimConfig& c) {
   Model m;
@@ -75,4 +75,4 @@ long Model::steps_for_lambda(double lambda) const {
 
 long Model::shear_steps() const { return steps_for_lambda(config.run.lambda_end); }
 
-}  // namespace shz::cli
+}  // namespace shz::run

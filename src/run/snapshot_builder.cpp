@@ -1,9 +1,9 @@
-#include "cli/snapshot_builder.hpp"
+#include "run/snapshot_builder.hpp"
 
 #include <algorithm>
 #include <numeric>
 
-namespace shz::cli {
+namespace shz::run {
 
 namespace {
 std::vector<std::int32_t> id_order(const Particles& p) {
@@ -52,4 +52,4 @@ Snapshot make_snapshot(const Engine& e, double lambda) {
   return snap;
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -9,7 +9,7 @@
 #include "contact/head_on_collision.hpp"
 #include "io/sim_config.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct ContactRequest {
   std::string species = "B,B";  // two names, A or B, comma-separated
@@ -32,4 +32,4 @@ ContactReport head_on_contact(const SimConfig& c, const ContactRequest& r);
 // The report as `shearzone contact --json` prints it.
 nlohmann::json contact_json(const ContactReport& r);
 
-}  // namespace shz::cli
+}  // namespace shz::run

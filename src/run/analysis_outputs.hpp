@@ -11,7 +11,7 @@
 #include "analysis/window_summary.hpp"
 #include "io/run_directory.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct AnalysisContext {
   double omega = 0, filling_height = 0, split_radius = 0, outer_radius = 0, inner_radius = 0;
@@ -29,4 +29,4 @@ nlohmann::json write_analysis_outputs(const io::RunDirectory& dir, const CoarseG
                                       const ParticleSample& final_particles,
                                       const std::vector<WindowSummary>& blocks = {});
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,4 +1,4 @@
-#include "cli/lammps_export.hpp"
+#include "run/lammps_export.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 #include <iomanip>
 #include <stdexcept>
 
-#include "cli/bed_preparation.hpp"
+#include "run/bed_preparation.hpp"
 #include "core/constants.hpp"
 #include "engine/engine.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 DataBundle replicate_to_full_cell(const Model& m, const DataBundle& wedge_state, int& copies) {
   if (!m.cell.wedge.periodic()) {
@@ -144,4 +144,4 @@ void write_lammps_data(const std::string& file, const Model& m, const DataBundle
 }
 
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,4 +1,4 @@
-#include "cli/contact_collision.hpp"
+#include "run/contact_collision.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 #include "core/constants.hpp"
 #include "setup/sample.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 namespace {
 int species_index(const std::string& n) {
@@ -54,4 +54,4 @@ nlohmann::json contact_json(const ContactReport& r) {
   return j;
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -10,7 +10,7 @@
 #include "setup/sample.hpp"
 #include "setup/shear_cell.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct Model {
   SimConfig config;
@@ -47,4 +47,4 @@ std::string model_fingerprint(const SimConfig& c);
 // `p` (none: to restore a saved state into).
 Engine make_engine(const Model& m, Particles p = {});
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,11 +1,11 @@
-#include "cli/calibration.hpp"
+#include "run/calibration.hpp"
 
 #include <chrono>
 #include <cmath>
 
 #include "core/rng.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 Calibration calibrate(const Model& m, long max_particles, long steps) {
   Particles p;
@@ -39,4 +39,4 @@ Calibration calibrate(const Model& m, long max_particles, long steps) {
   return c;
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,17 +1,17 @@
-#include "cli/run_outputs.hpp"
+#include "run/run_outputs.hpp"
 
 #include <cmath>
 
 #include "analysis/sample_schedule.hpp"
 #include "analysis/segregation.hpp"
 #include "analysis/snapshot_bundle.hpp"
-#include "cli/snapshot_builder.hpp"
+#include "run/snapshot_builder.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 void write_resolved_config(const io::RunDirectory& dir, const SimConfig& c) {
   io::write_file_atomic(dir.path("config.toml"), io::resolved_config_toml(c));
@@ -151,4 +151,4 @@ void RunOutputs::restore(const DataBundle& b) {
   ctx_ = {c[0], c[1], c[2], c[3], c[4]};
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

@@ -1,4 +1,4 @@
-#include "cli/bed_preparation.hpp"
+#include "run/bed_preparation.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -11,7 +11,7 @@
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 PreparedBed prepare_bed(const Model& m, double settle_energy,
                         const std::function<void(double, double)>& progress) {
@@ -78,4 +78,4 @@ PreparedBed load_bed_info(const DataBundle& b) {
   return p;
 }
 
-}  // namespace shz::cli
+}  // namespace shz::run

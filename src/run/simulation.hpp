@@ -9,7 +9,7 @@
 
 #include "io/sim_config.hpp"
 
-namespace shz::cli {
+namespace shz::run {
 
 struct RunRequest {
   std::string out_dir;
@@ -33,4 +33,4 @@ int resume_simulation(const std::string& dir, const std::vector<std::string>& ov
 // trajectory up to the checkpoint.
 const std::vector<std::string>& resume_safe_keys();
 
-}  // namespace shz::cli
+}  // namespace shz::run
