@@ -1,9 +1,9 @@
 // `make bench`: a fixed, deterministic sheared-cell workload.
 //
 // The quick preset's model (30-degree periodic wedge of the paper's cell,
-// X = 0.5, real materials) is inserted and settled with the engine exactly as
-// the driver does it (insert_random, settling damping, glue_floor_layer, disk
-// drive), then N shear steps are timed on 1 thread and on all threads from the
+// X = 0.5, real materials) is prepared by the driver's own preparation steps
+// (run::prepare_bed: insertion, damped settling, floor gluing, disk drive),
+// then N shear steps are timed on 1 thread and on all threads from the
 // same saved state. Prints particles, pairs, steps, wall seconds,
 // particle-steps/s, steps per rebuild and bytes per particle, and checks that
 // both thread counts end with the same state digest.

@@ -1,17 +1,41 @@
 #pragma once
-// The settled bed at the start of shearing, without a run directory: what
-// `shearzone bench` and bench_shear_cell time. The same steps as the run
-// driver's preparation (SPEC §4): seeded insertion, damped settling to
-// prepare.settle_energy, gluing of the floor layer (rough floor), damping off,
-// disk turning.
+// The bed's preparation (SPEC §4) as steps, one sequence for every caller:
+// `shearzone run` steps through it with outputs and checkpoints between the
+// steps; `bench`, the Python Cell and bench_shear_cell call prepare_bed.
+// Seeded insertion, damped settling checked at fixed step counts until
+// KE/(m g d) is below the target, then the filling height, the floor layer
+// glued (rough floor), damping off and the disk turning.
 #include <functional>
 #include <string>
 
-#include "run/model.hpp"
 #include "core/data_bundle.hpp"
+#include "engine/engine.hpp"
+#include "run/model.hpp"
 
 namespace shz::run {
 
+// Step 1: the sample inserted at random (seeded by sample.seed) into an
+// engine that settles, damped. `column_height` receives the insertion
+// column's height [m].
+Engine start_settling(const Model& m, double* column_height = nullptr);
+
+// Step 2, every settle_check_steps() steps.
+long settle_check_steps(const Model& m);
+struct SettleCheck {
+  double measure = 0;      // KE/(m g d)
+  bool settled = false;    // past prepare.settle_min_time and below the target
+  bool timed_out = false;  // not settled by prepare.settle_max_time
+};
+SettleCheck check_settling(const Engine& e, const Model& m, double target);
+
+// Step 3: the bed turned into a sheared one.
+struct ShearStart {
+  double filling_height = 0;  // [m], measured before gluing
+  long glued_rotating = 0, glued_still = 0;
+};
+ShearStart start_shearing(Engine& e, const Model& m);
+
+// The settled bed at the start of shearing, without a run directory.
 struct PreparedBed {
   DataBundle state;            // Engine::save() at the start of shearing
   long particles = 0, glued_rotating = 0, glued_still = 0;
@@ -25,10 +49,10 @@ struct PreparedBed {
   std::string prepared_by;
 };
 
-// `settle_energy` <= 0 uses the config's prepare.settle_energy. `progress`
-// (may be empty) is called after every settling check with the simulated time
-// and the current KE/(m g d). Throws std::runtime_error if settling does not
-// end by prepare.settle_max_time.
+// The three steps in a row. `settle_energy` <= 0 uses the config's
+// prepare.settle_energy. `progress` (may be empty) is called after every
+// settling check with the simulated time and the current KE/(m g d). Throws
+// std::runtime_error if settling does not end by prepare.settle_max_time.
 PreparedBed prepare_bed(const Model& m, double settle_energy = 0,
                         const std::function<void(double t, double measure)>& progress = {});
 

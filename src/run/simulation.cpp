@@ -13,18 +13,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "run/bed_preparation.hpp"
 #include "run/calibration.hpp"
 #include "run/model.hpp"
 #include "run/run_outputs.hpp"
 #include "run/snapshot_builder.hpp"
-#include "core/rng.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
 #include "io/source_version.hpp"
-#include "setup/insertion.hpp"
-#include "setup/preparation.hpp"
 
 namespace shz::run {
 
@@ -115,15 +113,13 @@ class Driver {
       : m_(std::move(model)), dir_(std::move(dir)), req_(req), out_(m_, dir_) {}
 
   void start_fresh() {
-    Rng rng(m_.config.sample.seed);
-    InsertionResult ins = insert_random(m_.cell, m_.species, m_.counts, m_.config.prepare.insert_packing, rng);
-    engine_ = std::make_unique<Engine>(make_engine(m_, std::move(ins.particles)));
-    engine_->set_damping(settling_damping_rate(m_.config.cell.gravity, kSettleTerminalSpeed));
+    double column_height = 0;
+    engine_ = std::make_unique<Engine>(start_settling(m_, &column_height));
     st_.config_hash = physics_hash(m_.config);
     out_.start(false, 0.0);
     std::ostringstream os;
     os << "inserted " << m_.counts.A << " A + " << m_.counts.B << " B particles in a column of "
-       << ins.column_height * 1e3 << " mm; dt = " << m_.dt << " s";
+       << column_height * 1e3 << " mm; dt = " << m_.dt << " s";
     log(os.str());
   }
 
@@ -166,7 +162,7 @@ class Driver {
     SignalGuard guard;
     session_start_ = clock();
     last_checkpoint_ = session_start_;
-    const long n_check = std::max(1L, std::lround(kSettleCheckInterval / m_.dt));
+    const long n_check = settle_check_steps(m_);
     const double settle_snap = m_.config.output.settle_snapshot_interval;
     const long n_settle_snap = settle_snap > 0 ? std::max(1L, std::lround(settle_snap / m_.dt)) : 0;
     const long n_ts = std::max(1L, m_.steps_for_lambda(m_.config.output.timeseries_interval));
@@ -209,22 +205,22 @@ class Driver {
         if (now % n_check == 0) {
           if (!healthy()) return kExitFailure;
           out_.timeseries_row(*engine_, 0.0);
-          const double measure = settling_measure(*engine_, m_.config.cell.gravity);
+          const SettleCheck check = check_settling(*engine_, m_, m_.config.prepare.settle_energy);
           const double t = engine_->time();
           std::ostringstream ex;
           ex.precision(2);
-          ex << "KE/(m g d) " << std::scientific << measure;
+          ex << "KE/(m g d) " << std::scientific << check.measure;
           progress->update(t, ex.str());
-          if (t >= m_.config.prepare.settle_min_time && measure < m_.config.prepare.settle_energy) {
+          if (check.settled) {
             progress->finish();
             finish_settling(t);
             make_progress();
-          } else if (t >= m_.config.prepare.settle_max_time) {
+          } else if (check.timed_out) {
             progress->finish();
             std::ostringstream os;
             os << "settling did not reach prepare.settle_energy = " << m_.config.prepare.settle_energy
                << " within prepare.settle_max_time = " << m_.config.prepare.settle_max_time
-               << " s (KE/(m g d) = " << measure << "); raise prepare.settle_max_time";
+               << " s (KE/(m g d) = " << check.measure << "); raise prepare.settle_max_time";
             return fail(os.str());
           }
         }
@@ -296,20 +292,16 @@ class Driver {
 
   void finish_settling(double t) {
     st_.settle_time = t;
-    st_.filling_height = measure_filling_height(engine_->particles(), m_.cell, m_.d_mean);
-    GlueResult g{};
-    if (m_.config.cell.floor == FloorType::Rough) g = glue_floor_layer(*engine_, m_.cell, m_.config.prepare.glue_gap);
-    st_.glued_rotating = g.rotating;
-    st_.glued_still = g.still;
-    engine_->set_damping(0.0);
-    m_.cell.set_disk_omega(*engine_, m_.omega);
-    engine_->invalidate();
+    const ShearStart g = start_shearing(*engine_, m_);
+    st_.filling_height = g.filling_height;
+    st_.glued_rotating = g.glued_rotating;
+    st_.glued_still = g.glued_still;
     st_.phase = kShear;
     st_.shear_start_step = engine_->steps();
     out_.begin_shear(st_.filling_height);
     std::ostringstream os;
     os << "settled after " << t << " s; filling height H = " << st_.filling_height * 1e3 << " mm; glued "
-       << g.rotating << " rotating + " << g.still << " still floor particles";
+       << g.glued_rotating << " rotating + " << g.glued_still << " still floor particles";
     log(os.str());
     if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
     nlohmann::json prep = prep_results();
