@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "run/bed_preparation.hpp"
+#include "run/checkpoints.hpp"
 #include "cli/commands.hpp"
 #include "run/lammps_export.hpp"
 #include "run/model.hpp"
@@ -44,21 +45,8 @@ struct BenchOptions {
   std::string kernel;         // pair kernel (empty: SHZ_PAIR_KERNEL, then auto)
 };
 
-// What decides the prepared bed: the resolved config without the keys that
-// only matter after preparation (the stored state is reusable across them).
-std::string bed_hash(const SimConfig& c) {
-  SimConfig k = c;
-  const SimConfig d = io::default_sim_config();
-  k.run.lambda_end = d.run.lambda_end;
-  k.run.threads = d.run.threads;
-  k.checkpoint = d.checkpoint;
-  k.output = d.output;
-  k.analysis = d.analysis;
-  return io::config_hash(k);
-}
-
 run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {
-  const std::string hash = bed_hash(m.config);
+  const std::string hash = run::state_hash(m.config, run::SavedState::Bed);
   loaded = false;
   if (!o.state.empty() && fs::exists(o.state)) {
     const DataBundle b = io::read_bundle_h5(o.state);

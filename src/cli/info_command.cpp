@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run/calibration.hpp"
+#include "run/checkpoints.hpp"
 #include "cli/commands.hpp"
 #include "run/model.hpp"
 #include "contact/restitution_theory.hpp"
@@ -61,13 +62,7 @@ int run_dir_info(const InfoOptions& o) {
     } catch (const std::exception&) {  // st.message says why
     }
   }
-  std::vector<fs::path> ckpts;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir.path("checkpoints"), ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string n = it->path().filename().string();
-    if (n.rfind("ckpt_", 0) == 0 && it->path().extension() == ".h5") ckpts.push_back(it->path());
-  }
-  std::sort(ckpts.begin(), ckpts.end());
+  const std::vector<fs::path> ckpts = run::checkpoint_files(dir.dir());
   const std::string newest = ckpts.empty() ? "" : "checkpoints/" + ckpts.back().filename().string();
   const std::string digest = res.is_object() ? res.value("final_state_digest", std::string()) : std::string();
   const std::string next = next_step(st.state, o.config, !newest.empty());

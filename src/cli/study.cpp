@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "run/checkpoints.hpp"
 #include "run/model.hpp"
 #include "run/simulation.hpp"
 #include "io/config_loader.hpp"
@@ -422,12 +423,7 @@ CaseState case_state(const std::string& dir) {
     } catch (const std::exception&) {
     }
   }
-  if (fs::is_directory(d / "checkpoints", ec)) {
-    for (const auto& e : fs::directory_iterator(d / "checkpoints", ec)) {
-      const std::string n = e.path().filename().string();
-      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".h5") return CaseState::Interrupted;
-    }
-  }
+  if (!run::checkpoint_files(dir).empty()) return CaseState::Interrupted;
   if (fs::exists(d / "config.toml", ec) || fs::exists(d / "results.json", ec)) return CaseState::Started;
   return CaseState::NotStarted;
 }

@@ -15,6 +15,7 @@
 
 #include "run/bed_preparation.hpp"
 #include "run/calibration.hpp"
+#include "run/checkpoints.hpp"
 #include "run/model.hpp"
 #include "run/run_outputs.hpp"
 #include "run/snapshot_builder.hpp"
@@ -97,16 +98,6 @@ struct DriverState {
   }
 };
 
-// Hash of the resolved config without the keys that may change on resume.
-std::string physics_hash(const SimConfig& c) {
-  SimConfig k = c;
-  const SimConfig d = io::default_sim_config();
-  k.run.lambda_end = d.run.lambda_end;
-  k.run.threads = d.run.threads;
-  k.checkpoint = d.checkpoint;
-  return io::config_hash(k);
-}
-
 class Driver {
  public:
   Driver(Model model, io::RunDirectory dir, const RunRequest& req)
@@ -115,7 +106,7 @@ class Driver {
   void start_fresh() {
     double column_height = 0;
     engine_ = std::make_unique<Engine>(start_settling(m_, &column_height));
-    st_.config_hash = physics_hash(m_.config);
+    st_.config_hash = state_hash(m_.config, SavedState::Checkpoint);
     out_.start(false, 0.0);
     std::ostringstream os;
     os << "inserted " << m_.counts.A << " A + " << m_.counts.B << " B particles in a column of "
@@ -125,13 +116,13 @@ class Driver {
 
   // Loads the newest readable checkpoint; returns false if none.
   bool start_from_checkpoint() {
-    auto list = checkpoint_files();
+    auto list = checkpoint_files(dir_.dir());
     for (auto it = list.rbegin(); it != list.rend(); ++it) {
       try {
         DataBundle b = io::read_bundle_h5(*it);
         DriverState s;
         s.load(b);
-        if (s.config_hash != physics_hash(m_.config))
+        if (s.config_hash != state_hash(m_.config, SavedState::Checkpoint))
           throw std::runtime_error("checkpoint was written under a different configuration");
         Engine e = make_engine(m_);
         e.restore(b);
@@ -319,25 +310,12 @@ class Driver {
     return b;
   }
 
-  std::vector<fs::path> checkpoint_files() const {
-    std::vector<fs::path> v;
-    const fs::path d = dir_.path("checkpoints");
-    if (!fs::exists(d)) return v;
-    for (const auto& e : fs::directory_iterator(d)) {
-      const std::string n = e.path().filename().string();
-      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".h5") v.push_back(e.path());
-    }
-    std::sort(v.begin(), v.end());
-    return v;
-  }
-
   void checkpoint(const std::string& why) {
     ++st_.checkpoint_seq;
-    char name[64];
-    std::snprintf(name, sizeof name, "checkpoints/ckpt_%012ld.h5", engine_->steps());
+    const std::string name = checkpoint_name(engine_->steps());
     dir_.ensure_subdir("checkpoints");
     io::write_bundle_h5(dir_.path(name), bundle());
-    auto list = checkpoint_files();
+    auto list = checkpoint_files(dir_.dir());
     const std::size_t keep = static_cast<std::size_t>(std::max(1, m_.config.checkpoint.keep));
     for (std::size_t k = 0; k + keep < list.size(); ++k) fs::remove(list[k]);
     last_checkpoint_ = clock();

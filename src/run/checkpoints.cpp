@@ -1,0 +1,42 @@
+#include "run/checkpoints.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "io/config_loader.hpp"
+
+namespace shz::run {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> checkpoint_files(const std::string& dir) {
+  std::vector<fs::path> v;
+  std::error_code ec;
+  for (fs::directory_iterator it(fs::path(dir) / "checkpoints", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.rfind("ckpt_", 0) == 0 && it->path().extension() == ".h5") v.push_back(it->path());
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::string checkpoint_name(long step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "checkpoints/ckpt_%012ld.h5", step);
+  return name;
+}
+
+std::string state_hash(const SimConfig& c, SavedState what) {
+  SimConfig k = c;
+  const SimConfig d = io::default_sim_config();
+  k.run.lambda_end = d.run.lambda_end;
+  k.run.threads = d.run.threads;
+  k.checkpoint = d.checkpoint;
+  if (what == SavedState::Bed) {
+    k.output = d.output;
+    k.analysis = d.analysis;
+  }
+  return io::config_hash(k);
+}
+
+}  // namespace shz::run
