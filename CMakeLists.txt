@@ -69,8 +69,9 @@ shz_layer(setup DEPS shz_engine)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
 shz_layer(run DEPS shz_io)
-find_package(ZLIB REQUIRED)  # the study archive gzips the fields (src/cli/study_archive.cpp)
-shz_layer(cli DEPS shz_run CLI11::CLI11 ZLIB::ZLIB)
+find_package(ZLIB REQUIRED)  # the study archive gzips the fields (src/study/archive.cpp)
+shz_layer(study DEPS shz_run ZLIB::ZLIB)
+shz_layer(cli DEPS shz_study CLI11::CLI11)
 # The source's commit, for --version, bench beds and run results
 # (src/io/source_version.hpp); refreshed at every build.
 add_custom_target(shz_source_version
@@ -80,7 +81,8 @@ add_custom_target(shz_source_version
                   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/source_version_generated.hpp
                   COMMENT "source version")
 add_dependencies(shz_io shz_source_version)
-target_compile_definitions(shz_cli PRIVATE SHZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Where io::script_path finds scripts/ (src/io/python_script.hpp).
+target_compile_definitions(shz_io PRIVATE SHZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The quick preset is embedded so `shearzone run` works from any directory.
 file(READ ${CMAKE_SOURCE_DIR}/configs/quick.toml SHZ_QUICK_TOML)
@@ -102,14 +104,14 @@ include(GoogleTest)
 # translation unit, where GCC notes each wide vector argument's ABI.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/core/test_simd_pack.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # One test executable per layer so a layer's tests build on their own.
-foreach(layer core contact geometry engine setup analysis io run cli)
+foreach(layer core contact geometry engine setup analysis io run study cli)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${layer}/*.cpp)
   if(tsrcs)
     add_executable(test_${layer} ${tsrcs})
     target_link_libraries(test_${layer} PRIVATE shz_${layer} GTest::gtest_main)
     target_compile_definitions(test_${layer} PRIVATE
       SHZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SHZ_BINARY="$<TARGET_FILE:shearzone>")
-    if(layer STREQUAL "cli")
+    if(layer STREQUAL "cli" OR layer STREQUAL "study")
       add_dependencies(test_${layer} shearzone)  # end-to-end tests run the binary
     endif()
     gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -76,7 +76,7 @@ def test_an_unreadable_results_json_costs_only_what_needs_it(tiny_run, tmp_path,
 
 def test_study_figures(tiny_study, tmp_path, saved):
     # (`shearzone study --collect` drawing these through scripts/plot_study.py
-    # is tested in tests/cli/test_study.cpp.)
+    # is tested in tests/study/test_study.cpp.)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # every input is there: no fallback, no skipped figure
         done = sz.plot.study_figures(sz.Study(tiny_study), outdir=str(tmp_path / "figs"))

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/python_script.hpp"
+#include "io/python_script.hpp"
 
 namespace shz::cli {
 
@@ -14,10 +14,10 @@ void add_plot_command(CLI::App& app, CommandRegistry& reg) {
   c->add_option("dir", *dir, "run directory")->required();
   c->callback([dir, &reg]() {
     reg.action = [dir]() {
-      const std::string script = script_path("plot_run.py");
+      const std::string script = io::script_path("plot_run.py");
       if (!std::filesystem::exists(script)) throw std::runtime_error("plot script not found: " + script);
       if (!std::filesystem::is_directory(*dir)) throw std::invalid_argument("plot: '" + *dir + "' is not a run directory");
-      return run_python_script(script, *dir);
+      return io::run_python_script(script, *dir);
     };
   });
 }

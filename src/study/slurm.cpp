@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <sstream>
 
-#include "cli/study.hpp"
+#include "study/study.hpp"
 #include "io/atomic_file.hpp"
 
-namespace shz::cli::study {
+namespace shz::study {
 
 namespace fs = std::filesystem;
 
@@ -120,4 +120,4 @@ std::string write_slurm(const StudySpec& s, const std::vector<StudyCase>& cases,
   return dir + "/array.sbatch";
 }
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

@@ -1,4 +1,4 @@
-#include "cli/study_fits.hpp"
+#include "study/fits.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fit.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace shz::cli::study {
+namespace shz::study {
 
 std::string mu_model(const std::string& material_case) {
   return material_case == "E_real_mu_soft" || material_case == "E_real_mu_hard" ? "linear" : "quadratic";
@@ -63,4 +63,4 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   return f;
 }
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

@@ -4,12 +4,15 @@
 // as a Slurm job array (--slurm, --case-index K) and aggregated (--collect).
 // The study file, the case order and the outputs are described in
 // docs/study.md ("Studies"); the cluster workflow in docs/cluster.md.
+// spec.cpp reads the file and lists the cases, plan.cpp judges a case
+// directory, local.cpp runs cases here, slurm.cpp writes the job scripts,
+// collect.cpp the tables, archive.cpp the archive's copies.
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace shz::cli::study {
+namespace shz::study {
 
 // The material cases of SPEC §5 / paper Table 3, in the table's order (the
 // order of the `sample.case` keywords).
@@ -153,4 +156,4 @@ std::vector<std::string> child_env(int threads);
 // Absolute path of the running shearzone binary.
 std::string self_exe();
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

@@ -19,19 +19,15 @@
 #include <set>
 
 #include "analysis/block_statistics.hpp"
-#include "cli/python_script.hpp"
-#include "cli/study.hpp"
-#include "cli/study_fits.hpp"
+#include "io/python_script.hpp"
+#include "study/study.hpp"
+#include "study/fits.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
 #include "io/run_directory.hpp"
 
-#ifndef SHZ_SOURCE_DIR
-#define SHZ_SOURCE_DIR "."
-#endif
-
-namespace shz::cli::study {
+namespace shz::study {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -490,13 +486,13 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
   for (const auto& l : summary) std::fprintf(stderr, "%s\n", l.c_str());
 
   if (plot) {
-    const std::string script = script_path("plot_study.py");
+    const std::string script = io::script_path("plot_study.py");
     if (!fs::exists(script)) {
       std::fprintf(stderr, "study: warning: %s not found: no figures\n", script.c_str());
     } else if (!fs::exists("/usr/bin/python3")) {
       std::fprintf(stderr, "study: warning: /usr/bin/python3 not found: no figures\n");
     } else {
-      const int rc = run_python_script(script, s.out);
+      const int rc = io::run_python_script(script, s.out);
       if (rc != 0)
         std::fprintf(stderr, "study: warning: plot_study.py failed (exit %d): tables are written, figures may be missing\n",
                      rc);
@@ -521,11 +517,11 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     if (!fs::exists(s.report)) {
       std::fprintf(stderr, "study: warning: report script %s not found\n", s.report.c_str());
     } else {
-      const int rc = run_python_script(s.report, s.archive.empty() ? s.out : s.archive);
+      const int rc = io::run_python_script(s.report, s.archive.empty() ? s.out : s.archive);
       if (rc != 0) std::fprintf(stderr, "study: warning: report script %s failed (exit %d)\n", s.report.c_str(), rc);
     }
   }
   return finished;
 }
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

@@ -8,19 +8,19 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "run/model.hpp"
-#include "cli/study.hpp"
-#include "cli/study_fits.hpp"
-#include "cli_harness.hpp"
+#include "../cli/cli_harness.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
+#include "run/model.hpp"
 #include "setup/sample.hpp"
+#include "study/fits.hpp"
+#include "study/study.hpp"
 
 namespace shz::test {
 namespace {
 
 namespace fs = std::filesystem;
-namespace st = shz::cli::study;
+namespace st = shz::study;
 using nlohmann::json;
 
 void write_text(const std::string& path, const std::string& text) {
@@ -583,7 +583,7 @@ TEST(StudyLocal, ChildEnvironmentSetsThreadsAndDropsBinding) {
   setenv("GOMP_CPU_AFFINITY", "0-1", 1);
   setenv("OMP_NUM_THREADS", "7", 1);
   setenv("SHZ_TEST_PASSES_THROUGH", "yes", 1);
-  const std::vector<std::string> env = shz::cli::study::child_env(3);
+  const std::vector<std::string> env = shz::study::child_env(3);
   unsetenv("OMP_PROC_BIND");
   unsetenv("OMP_PLACES");
   unsetenv("GOMP_CPU_AFFINITY");

@@ -10,11 +10,11 @@
 #include <stdexcept>
 
 #include "analysis/csv_number.hpp"
-#include "cli/study.hpp"
+#include "study/study.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bundle_h5.hpp"
 
-namespace shz::cli::study {
+namespace shz::study {
 
 namespace fs = std::filesystem;
 
@@ -104,4 +104,4 @@ void archive_case(const StudySpec& s, const StudyCase& c) {
   io::write_file_atomic((to / "results.json").string(), read_file(from / "results.json"));
 }
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

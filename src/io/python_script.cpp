@@ -1,4 +1,4 @@
-#include "cli/python_script.hpp"
+#include "io/python_script.hpp"
 
 #include <sys/wait.h>
 
@@ -8,7 +8,7 @@
 #define SHZ_SOURCE_DIR "."
 #endif
 
-namespace shz::cli {
+namespace shz::io {
 
 namespace {
 std::string shell_quote(const std::string& s) {
@@ -30,4 +30,4 @@ int run_python_script(const std::string& script, const std::string& arg) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
 }
 
-}  // namespace shz::cli
+}  // namespace shz::io

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace shz::cli::study {
+namespace shz::study {
 
 struct LineFit {
   bool ok = false;
@@ -28,4 +28,4 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
 // The fit model of a material case: "quadratic" (mu_0 + a X^2) or "linear".
 std::string mu_model(const std::string& material_case);
 
-}  // namespace shz::cli::study
+}  // namespace shz::study

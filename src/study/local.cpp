@@ -14,6 +14,7 @@
 // planned again once its lock is held: another process may have finished it
 // in the meantime.
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,7 +33,7 @@
 #include <thread>
 
 #include "run/simulation.hpp"
-#include "cli/study.hpp"
+#include "study/study.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
 #include "io/progress.hpp"
@@ -41,7 +42,7 @@
 
 extern char** environ;
 
-namespace shz::cli::study {
+namespace shz::study {
 
 namespace fs = std::filesystem;
 
@@ -224,6 +225,27 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
 }
 
 }  // namespace
+
+int available_cpus() {
+  cpu_set_t set;
+  // With OMP_PROC_BIND / OMP_PLACES libgomp has bound this thread to one
+  // place; the places together are the process's CPUs (io/runtime_env.hpp).
+  if (io::cpus_of_all_places(set)) return CPU_COUNT(&set);
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+  const auto n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the shearzone binary (/proc/self/exe): " + ec.message());
+  return p.string();
+}
 
 std::vector<std::string> child_env(int threads) {
   std::vector<std::string> env;
@@ -607,4 +629,4 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
   return rc;
 }
 
-}  // namespace shz::cli::study
+}  // namespace shz::study
