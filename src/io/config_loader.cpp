@@ -7,12 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "embedded_presets.hpp"
+#include "io/config_reader.hpp"
 #include "io/config_schema.hpp"
 #include "io/config_text.hpp"
 #include "io/config_validation.hpp"
@@ -23,47 +20,13 @@ namespace {
 
 using detail::Origin;
 using detail::Origins;
-
-[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& problem) {
-  throw ConfigError(where + ": " + key + ": " + problem);
-}
+using reader::fail;
+using reader::fail_type;
+using reader::shown;
+using reader::type_name;
 
 std::string unknown_key_message(const std::string& key) {
-  std::string msg = "unknown key " + text::quoted(key);
-  const std::string hint = text::nearest(key, config_keys());
-  if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
-  return msg + "; see docs/config.md for the valid keys";
-}
-
-std::string type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time of day";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a value";
-  }
-}
-
-// The value as the user wrote it, for messages.
-std::string shown(const toml::node& n) {
-  if (const auto* s = n.as_string()) return text::quoted(s->get());
-  if (const auto* i = n.as_integer()) return std::to_string(i->get());
-  if (const auto* d = n.as_floating_point()) return text::format_double(d->get());
-  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-  std::ostringstream os;
-  n.visit([&](const auto& x) { os << x; });
-  return text::one_line(os.str());
-}
-
-[[noreturn]] void fail_type(const std::string& where, const std::string& key, const toml::node& n,
-                            const std::string& expected) {
-  fail(where, key, shown(n) + " is " + type_name(n) + ", expected " + expected);
+  return reader::unknown_key_message(key, config_keys(), "docs/config.md for the valid keys");
 }
 
 std::string expected_number(const schema::Field& f) {
@@ -199,20 +162,6 @@ void collect(const toml::table& t, const std::string& prefix, int unknown_depth,
   }
 }
 
-std::string where_in_file(const std::string& source, const toml::source_position& pos) {
-  return pos.line > 0 ? source + ":" + std::to_string(pos.line) : source;
-}
-
-toml::table parse_toml(const std::string& text, const std::string& source) {
-  try {
-    return toml::parse(std::string_view(text), std::string_view(source));
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw ConfigError(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                      ": TOML syntax error: " + text::one_line(e.description(), 1000));
-  }
-}
-
 void apply_file(const toml::table& root, const std::string& source, SimConfig& c, Origins& origins) {
   std::vector<Entry> entries;
   collect(root, "", 0, entries);
@@ -221,10 +170,9 @@ void apply_file(const toml::table& root, const std::string& source, SimConfig& c
     return a.pos.line != b.pos.line ? a.pos.line < b.pos.line : a.pos.column < b.pos.column;
   });
   for (const auto& e : entries) {
-    const std::string where = where_in_file(source, e.pos);
+    const std::string where = reader::where(source, e.pos);
     if (e.section_not_table)
-      throw ConfigError(where + ": " + e.path + ": " + shown(*e.node) + " is " + type_name(*e.node) +
-                        ", expected a table [" + e.path + "]");
+      fail_type(where, e.path, *e.node, "a table [" + e.path + "]");
     if (!e.field) throw ConfigError(where + ": " + unknown_key_message(e.path));
     apply_value(*e.field, *e.node, c, where, origins);
   }
@@ -273,7 +221,7 @@ SimConfig load_config_string(const std::string& text, const std::string& source,
   SimConfig c = schema::defaults();
   c.source = source;
   Origins origins;
-  const toml::table root = parse_toml(text, source);
+  const toml::table root = reader::parse(text, source);
   apply_file(root, source, c, origins);
   for (const auto& ov : overrides) apply_override(ov, source, c, origins);
   detail::validate(c, origins, source);
@@ -281,14 +229,7 @@ SimConfig load_config_string(const std::string& text, const std::string& source,
 }
 
 SimConfig load_config_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a TOML file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open config file: " + std::strerror(errno));
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw ConfigError(path + ": cannot read config file");
-  return load_config_string(buf.str(), path, overrides);
+  return load_config_string(reader::read_file(path, "config file"), path, overrides);
 }
 
 SimConfig load_default_config(const std::vector<std::string>& overrides) {

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "io/config_loader.hpp"
+#include "io/config_reader.hpp"
 #include "io/config_text.hpp"
 #include "run/model.hpp"
 #include "study/study.hpp"
@@ -40,43 +41,51 @@ const std::vector<std::string>& slurm_keys() {
   return k;
 }
 
-// Messages look like the config loader's: "file:line: key: problem".
+// The study file goes through the config reader's pieces
+// (io/config_reader.hpp), so its messages read as a config's do:
+// "file:line: key: problem".
 struct Reader {
   std::string source;  // the study file as given on the command line
 
-  std::string where(const toml::node& n) const {
-    const auto& p = n.source().begin;
-    return p.line > 0 ? source + ":" + std::to_string(p.line) : source;
-  }
+  std::string where(const toml::node& n) const { return io::reader::where(source, n.source().begin); }
   [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& problem) const {
-    throw ConfigError(where(n) + ": " + key + ": " + problem);
+    io::reader::fail(where(n), key, problem);
   }
-  static std::string shown(const toml::node& n) {
-    if (const auto* s = n.as_string()) return io::text::quoted(s->get());
-    if (const auto* i = n.as_integer()) return std::to_string(i->get());
-    if (const auto* d = n.as_floating_point()) return io::text::format_double(d->get());
-    if (n.is_array()) return "an array";
-    if (n.is_table()) return "a table";
-    if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-    return "a value";
+  [[noreturn]] void fail_type(const toml::node& n, const std::string& key, const std::string& expected) const {
+    io::reader::fail_type(where(n), key, n, expected);
   }
 
   std::string string(const toml::node& n, const std::string& key) const {
     const auto* s = n.as_string();
-    if (!s) fail(n, key, shown(n) + " must be a string");
+    if (!s) fail_type(n, key, "a string");
     const std::string v = s->get();
     if (v.find_first_of("\n\r") != std::string::npos) fail(n, key, "must be one line");
     return v;
   }
   long integer(const toml::node& n, const std::string& key, long min) const {
     const auto* i = n.as_integer();
-    if (!i) fail(n, key, shown(n) + " must be an integer");
+    if (!i) fail_type(n, key, "an integer");
     if (i->get() < min) fail(n, key, std::to_string(i->get()) + " must be >= " + std::to_string(min));
     return static_cast<long>(i->get());
   }
+  double number(const toml::node& n, const std::string& key) const {
+    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+    if (const auto* d = n.as_floating_point()) return d->get();
+    fail_type(n, key, "a number");
+  }
+  bool boolean(const toml::node& n, const std::string& key) const {
+    const auto* b = n.as_boolean();
+    if (!b) fail_type(n, key, "true or false");
+    return b->get();
+  }
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    const auto* t = n.as_table();
+    if (!t) fail_type(n, key, "a table [" + key + "]");
+    return *t;
+  }
   const toml::array& array(const toml::node& n, const std::string& key, bool non_empty = true) const {
     const auto* a = n.as_array();
-    if (!a) fail(n, key, shown(n) + " must be an array");
+    if (!a) fail_type(n, key, "an array");
     if (non_empty && a->empty()) fail(n, key, "must not be empty");
     return *a;
   }
@@ -103,18 +112,7 @@ struct Reader {
 
 void check_keys(const Reader& r, const toml::table& t, const std::vector<std::string>& allowed,
                 const std::string& prefix) {
-  for (auto&& [k, v] : t) {
-    const std::string key(k.str());
-    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string msg = "unknown key " + io::text::quoted(prefix + key);
-    std::vector<std::string> full;
-    for (const auto& a : allowed) full.push_back(prefix + a);
-    const std::string hint = io::text::nearest(prefix + key, full);
-    if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
-    const auto& p = k.source().begin;
-    throw ConfigError((p.line > 0 ? r.source + ":" + std::to_string(p.line) : r.source) + ": " + msg +
-                      "; see docs/study.md for the study file's keys");
-  }
+  io::reader::check_keys(t, r.source, prefix, allowed, "docs/study.md for the study file's keys");
 }
 
 std::string format_x(double x) {
@@ -140,7 +138,11 @@ void parse_slurm(const Reader& r, const toml::table& t, SlurmSettings& s) {
     const std::string leaf(k.str());
     if (leaf == "cpus_per_task") s.cpus_per_task = static_cast<int>(r.integer(v, key, 1));
     else if (leaf == "max_parallel") s.max_parallel = static_cast<int>(r.integer(v, key, 0));
-    else if (leaf == "sbatch") s.sbatch = r.strings(v, key);
+    else if (leaf == "sbatch") {
+      s.sbatch = r.strings(v, key);
+      for (const auto& o : s.sbatch)
+        if (o.rfind("-", 0) != 0) r.fail(v, key, io::text::quoted(o) + " must be an sbatch option like '--constraint=avx2'");
+    }
     else if (leaf == "setup") s.setup = r.strings(v, key);
     else {
       const std::string val = r.string(v, key);
@@ -154,9 +156,6 @@ void parse_slurm(const Reader& r, const toml::table& t, SlurmSettings& s) {
       else if (leaf == "mem") s.mem = val;
     }
   }
-  for (const auto& o : s.sbatch)
-    if (o.rfind("--", 0) != 0 && o.rfind("-", 0) != 0)
-      throw ConfigError(r.source + ": slurm.sbatch: " + io::text::quoted(o) + " must be an sbatch option like '--constraint=avx2'");
 }
 
 void parse_sweep(const Reader& r, const toml::table& t, bool seeds_given, std::vector<SweepAxis>& out) {
@@ -174,7 +173,7 @@ void parse_sweep(const Reader& r, const toml::table& t, bool seeds_given, std::v
       std::vector<std::string> sets;
       if (e.is_string()) sets.push_back(r.string(e, ek));
       else if (e.is_array()) sets = r.strings(e, ek);
-      else r.fail(e, ek, Reader::shown(e) + " must be a --set string or an array of them");
+      else r.fail_type(e, ek, "a --set string or an array of them");
       if (sets.empty()) r.fail(e, ek, "must not be empty");
       for (const auto& s : sets) r.check_set(e, ek, s, seeds_given);
       if (std::find(ax.values.begin(), ax.values.end(), sets) != ax.values.end())
@@ -196,14 +195,7 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
   if (!fs::exists(path)) throw ConfigError("study file " + io::text::quoted(path) + " not found");
   if (fs::is_directory(path)) throw ConfigError(io::text::quoted(path) + " is a directory, expected a study file");
   Reader r{path};
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw ConfigError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                      ": TOML syntax error: " + io::text::one_line(e.description(), 1000));
-  }
+  const toml::table root = io::reader::parse(io::reader::read_file(path, "study file"), path);
   check_keys(r, root, top_keys(), "");
   StudySpec s;
   s.file = fs::absolute(path).lexically_normal().string();
@@ -236,10 +228,7 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
     for (std::size_t i = 0; i < a.size(); ++i) {
       const toml::node& e = *a.get(i);
       const std::string k = "X[" + std::to_string(i) + "]";
-      double x;
-      if (const auto* iv = e.as_integer()) x = static_cast<double>(iv->get());
-      else if (const auto* fv = e.as_floating_point()) x = fv->get();
-      else r.fail(e, k, Reader::shown(e) + " must be a number");
+      const double x = r.number(e, k);
       if (!std::isfinite(x) || x < 0 || x > 1) r.fail(e, k, io::text::format_double(x) + " must be in [0, 1]");
       if (std::find(s.X.begin(), s.X.end(), x) != s.X.end()) r.fail(e, k, io::text::format_double(x) + " is listed twice");
       s.X.push_back(x);
@@ -279,9 +268,7 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
   };
   if (const auto* n = root.get("seeds")) s.seeds = seed_list(*n, "seeds");
   if (const auto* n = root.get("seeds_by_case")) {
-    const auto* t = n->as_table();
-    if (!t) r.fail(*n, "seeds_by_case", Reader::shown(*n) + " must be a table [seeds_by_case]");
-    for (auto&& [k, v] : *t) {
+    for (auto&& [k, v] : r.table(*n, "seeds_by_case")) {
       const std::string c(k.str());
       const std::string key = "seeds_by_case." + c;
       if (std::find(s.cases.begin(), s.cases.end(), c) == s.cases.end())
@@ -290,9 +277,7 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
     }
   }
   if (const auto* n = root.get("reuse_identical")) {
-    const auto* b = n->as_boolean();
-    if (!b) r.fail(*n, "reuse_identical", Reader::shown(*n) + " must be true or false");
-    s.reuse_identical = b->get();
+    s.reuse_identical = r.boolean(*n, "reuse_identical");
   }
   if (const auto* n = root.get("archive")) {
     const std::string a = r.string(*n, "archive");
@@ -320,14 +305,10 @@ StudySpec load_study(const std::string& path, const std::string& out_override) {
   if (const auto* n = root.get("jobs")) s.jobs = static_cast<int>(r.integer(*n, "jobs", 1));
   if (const auto* n = root.get("threads")) s.threads = static_cast<int>(r.integer(*n, "threads", 0));
   if (const auto* n = root.get("sweep")) {
-    const auto* t = n->as_table();
-    if (!t) r.fail(*n, "sweep", Reader::shown(*n) + " must be a table [sweep]");
-    parse_sweep(r, *t, seeds_given, s.sweeps);
+    parse_sweep(r, r.table(*n, "sweep"), seeds_given, s.sweeps);
   }
   if (const auto* n = root.get("slurm")) {
-    const auto* t = n->as_table();
-    if (!t) r.fail(*n, "slurm", Reader::shown(*n) + " must be a table [slurm]");
-    parse_slurm(r, *t, s.slurm);
+    parse_slurm(r, r.table(*n, "slurm"), s.slurm);
   }
   return s;
 }

@@ -121,7 +121,10 @@ TEST(StudyFile, BadInputNamesFileLineAndKey) {
       {base + "X = [0, 1.5]\n", "bad.toml:2: X[1]: 1.5 must be in [0, 1]"},
       {base + "X = [0.5, 0.5]\n", "X[1]: 0.5 is listed twice"},
       {base + "X = []\n", "X: must not be empty"},
-      {base + "X = [\"0.5\"]\n", "X[0]: '0.5' must be a number"},
+      {base + "X = [\"0.5\"]\n", "bad.toml:2: X[0]: '0.5' is a string, expected a number"},
+      {base + "X = [0]\njobs = \"2\"\n", "bad.toml:3: jobs: '2' is a string, expected an integer"},
+      {base + "X = [0]\nslurm = 4\n", "bad.toml:3: slurm: 4 is an integer, expected a table [slurm]"},
+      {base + "X = [0]\n[slurm]\nsbatch = [\"constraint=avx2\"]\n", "bad.toml:4: slurm.sbatch: 'constraint=avx2' must be an sbatch option"},
       {base + "X = [0]\ncases = [\"E_soft_mu_reel\"]\n", "did you mean \"E_soft_mu_real\"?"},
       {base + "X = [0]\nset = [\"sample.X=0.3\"]\n", "set[0]: 'sample.X=0.3': sample.X is the study's X list"},
       {base + "X = [0]\nseeds = [1]\nset = [\"sample.seed=2\"]\n", "sample.seed conflicts with the study's seeds"},
@@ -411,7 +414,7 @@ TEST(StudyFile, SeedsByCaseMustNameAStudyCase) {
   EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\ncases = [\"real\"]\n[seeds_by_case]\nE_soft_mu_real = [1]\n")
                 .find("seeds_by_case.E_soft_mu_real: 'E_soft_mu_real' is not one of the study's cases"),
             std::string::npos);
-  EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\nreuse_identical = 1\n").find("must be true or false"),
+  EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\nreuse_identical = 1\n").find("bad.toml:3: reuse_identical: 1 is an integer, expected true or false"),
             std::string::npos);
 }
 
