@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "analysis/csv_number.hpp"
+#include "core/csv.hpp"
 
 namespace shz {
 
@@ -63,21 +63,19 @@ DataBundle CgFields::to_bundle() const {
 }
 
 std::string fields_csv(const CgFields& f) {
-  std::string s;
-  s.reserve((f.fields.size() + 2) * 14 * (f.nodes() + 1));
-  s += "r[m],z[m]";
-  for (const auto& c : f.fields) s += "," + c.name + "[" + c.unit + "]";
-  s += "\n";
+  csv::Table t;
+  t.reserve((f.fields.size() + 2) * 14 * (f.nodes() + 1));
+  t.field("r[m]").field("z[m]");
+  for (const auto& c : f.fields) t.field(c.name + "[" + c.unit + "]");
+  t.end_row();
   for (std::size_t iz = 0; iz < f.nz; ++iz)
     for (std::size_t ir = 0; ir < f.nr; ++ir) {
       const std::size_t n = f.index(ir, iz);
-      append_csv_number(s, f.r[ir]);
-      s += ',';
-      append_csv_number(s, f.z[iz]);
-      for (const auto& c : f.fields) { s += ','; append_csv_number(s, c.values[n]); }
-      s += '\n';
+      t.num(f.r[ir]).num(f.z[iz]);
+      for (const auto& c : f.fields) t.num(c.values[n]);
+      t.end_row();
     }
-  return s;
+  return t.take();
 }
 
 }  // namespace shz

@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "analysis/csv_number.hpp"
+#include "core/csv.hpp"
 
 namespace shz {
 
@@ -67,22 +67,23 @@ Segregation segregation(const ParticleSample& p, const SegregationBins& bins, in
 }
 
 std::string segregation_csv(const Segregation& g) {
-  std::string s = "axis,lo[m],hi[m],center[m]";
-  for (std::size_t k = 0; k < g.species.size(); ++k) s += std::string(",p_") + static_cast<char>('A' + k);
-  s += "\n";
+  csv::Table t;
+  t.field("axis").field("lo[m]").field("hi[m]").field("center[m]");
+  for (std::size_t k = 0; k < g.species.size(); ++k) t.field(std::string("p_") + static_cast<char>('A' + k));
+  t.end_row();
   auto rows = [&](const char* axis, double x0, double x1, int nb, const std::vector<std::vector<double>>& p) {
     const double h = (x1 - x0) / nb;
     for (int k = 0; k < nb; ++k) {
       const double lo = x0 + k * h, hi = k + 1 == nb ? x1 : x0 + (k + 1) * h;
-      s += axis;
-      for (double v : {lo, hi, 0.5 * (lo + hi)}) { s += ','; append_csv_number(s, v); }
-      for (const auto& ps : p) { s += ','; append_csv_number(s, ps[static_cast<std::size_t>(k)]); }
-      s += '\n';
+      t.field(axis);
+      for (double v : {lo, hi, 0.5 * (lo + hi)}) t.num(v);
+      for (const auto& ps : p) t.num(ps[static_cast<std::size_t>(k)]);
+      t.end_row();
     }
   };
   rows("r", g.bins.r_min, g.bins.r_max, g.bins.n_r, g.p_r);
   rows("z", g.bins.z_min, g.bins.z_max, g.bins.n_z, g.p_z);
-  return s;
+  return t.take();
 }
 
 }  // namespace shz

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "analysis/csv_number.hpp"
+#include "core/csv.hpp"
 
 namespace shz {
 
@@ -189,12 +189,13 @@ ShearBandProfile fit_shear_band(const CgFields& f, double omega_o, double H, dou
 }
 
 std::string profile_csv(const ShearBandProfile& p) {
-  std::string s = "z[m],R_c[m],R_c_err[m],W[m],W_err[m],r2,valid\n";
+  csv::Table t;
+  t.row({"z[m]", "R_c[m]", "R_c_err[m]", "W[m]", "W_err[m]", "r2", "valid"});
   for (const auto& r : p.rows) {
-    for (double v : {r.z, r.R_c, r.R_c_err, r.W, r.W_err, r.r2}) { append_csv_number(s, v); s += ','; }
-    s += r.valid ? "1\n" : "0\n";
+    for (double v : {r.z, r.R_c, r.R_c_err, r.W, r.W_err, r.r2}) t.num(v);
+    t.integer(r.valid ? 1 : 0).end_row();
   }
-  return s;
+  return t.take();
 }
 
 }  // namespace shz

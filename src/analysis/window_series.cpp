@@ -4,8 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "analysis/csv_number.hpp"
 #include "analysis/segregation.hpp"
+#include "core/csv.hpp"
 
 namespace shz {
 
@@ -172,36 +172,32 @@ WindowSeries WindowSeries::from_bundle(const DataBundle& b) {
 }
 
 std::string window_rows_csv(const std::vector<WindowSummary>& ws) {
-  std::string s =
-      "lambda_begin[rad],lambda_end[rad],samples,z_top[m],z_top_fallback,W[m],W_err[m],R_c[m],R_c_err[m],r2,"
-      "band_valid,mu,mu_err,mu_n_points,mean_r_A[m],mean_z_A[m],mean_r_B[m],mean_z_B[m]\n";
+  csv::Table out;
+  out.row({"lambda_begin[rad]", "lambda_end[rad]", "samples", "z_top[m]", "z_top_fallback", "W[m]", "W_err[m]", "R_c[m]",
+          "R_c_err[m]", "r2", "band_valid", "mu", "mu_err", "mu_n_points", "mean_r_A[m]", "mean_z_A[m]", "mean_r_B[m]",
+          "mean_z_B[m]"});
   for (const WindowSummary& w : ws) {
     const ShearBandRow& t = w.band.top;
     const double v[] = {w.lambda_begin, w.lambda_end, static_cast<double>(w.samples), w.z_top.z,
                         w.z_top.fallback ? 1.0 : 0.0, t.W, t.W_err, t.R_c, t.R_c_err, t.r2, t.valid ? 1.0 : 0.0,
                         w.mu, w.mu_err, static_cast<double>(w.mu_points), w.mean_r[0], w.mean_z[0], w.mean_r[1],
                         w.mean_z[1]};
-    for (std::size_t k = 0; k < std::size(v); ++k) {
-      if (k) s += ',';
-      append_csv_number(s, v[k]);
-    }
-    s += '\n';
+    for (double x : v) out.num(x);
+    out.end_row();
   }
-  return s;
+  return out.take();
 }
 
 std::string window_profiles_csv(const std::vector<WindowSummary>& ws) {
-  std::string s = "window,z[m],R_c[m],R_c_err[m],W[m],W_err[m],r2,valid\n";
+  csv::Table t;
+  t.row({"window", "z[m]", "R_c[m]", "R_c_err[m]", "W[m]", "W_err[m]", "r2", "valid"});
   for (std::size_t j = 0; j < ws.size(); ++j)
     for (const ShearBandRow& r : ws[j].band.rows) {
-      s += std::to_string(j);
-      for (double x : {r.z, r.R_c, r.R_c_err, r.W, r.W_err, r.r2}) {
-        s += ',';
-        append_csv_number(s, x);
-      }
-      s += r.valid ? ",1\n" : ",0\n";
+      t.integer(static_cast<long long>(j));
+      for (double x : {r.z, r.R_c, r.R_c_err, r.W, r.W_err, r.r2}) t.num(x);
+      t.integer(r.valid ? 1 : 0).end_row();
     }
-  return s;
+  return t.take();
 }
 
 }  // namespace shz

@@ -9,18 +9,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/csv.hpp"
 #include "io/atomic_file.hpp"
 
 namespace shz::io {
 namespace {
 
 std::string join_header(const std::vector<std::string>& cols) {
-  std::string h;
-  for (std::size_t i = 0; i < cols.size(); ++i) {
-    if (i) h += ',';
-    h += cols[i];
-  }
-  return h;
+  csv::Table t;
+  t.fields(cols);
+  return t.take();
 }
 
 std::string errno_text() { return errno ? std::strerror(errno) : "write failed (the OS gave no reason)"; }
@@ -101,14 +99,9 @@ void CsvWriter::row(const std::vector<double>& values) {
                              " values, header has " + std::to_string(columns_.size()));
   // Format the whole line first so a failing write never leaves half a row
   // in the buffer that a later row would complete.
-  std::string line;
-  char b[32];
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i) line += ',';
-    std::snprintf(b, sizeof b, "%.10g", values[i]);
-    line += b;
-  }
-  line += '\n';
+  csv::Table t;
+  for (double v : values) t.num(v);
+  const std::string line = t.end_row().take();
   const InjectedFault fault = injected_fault(path_);
   if (fault.error) {  // as a full disk would: half a row lands, then the error
     std::fwrite(line.data(), 1, line.size() / 2, f_);

@@ -25,8 +25,9 @@ class CsvWriter {
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
-  // Writes one row, each value as %.10g, and flushes. Throws if the row's
-  // length differs from the header's or the write fails.
+  // Writes one row, each value as core/csv.hpp's Digits::Ten (%.10g, NaN
+  // as "nan"), and flushes. Throws if the row's length differs from the
+  // header's or the write fails.
   void row(const std::vector<double>& values);
 
   const std::vector<std::string>& columns() const { return columns_; }

@@ -9,7 +9,7 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "analysis/csv_number.hpp"
+#include "core/csv.hpp"
 #include "study/study.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bundle_h5.hpp"
@@ -28,27 +28,23 @@ std::string reduced_fields_csv(const DataBundle& b) {
   const auto& r = b.doubles("r");
   const auto& z = b.doubles("z");
   std::vector<const std::vector<double>*> cols;
-  std::string s = "r[m],z[m]";
+  csv::Table t;
+  t.field("r[m]").field("z[m]");
   for (const char* name : kFigureFields) {
     const auto it = b.f64.find(std::string("field.") + name);
     if (it == b.f64.end()) continue;
     cols.push_back(&it->second);
     const auto u = b.attrs.find(std::string("unit.") + name);
-    s += std::string(",") + name + "[" + (u == b.attrs.end() ? "" : u->second) + "]";
+    t.field(std::string(name) + "[" + (u == b.attrs.end() ? "" : u->second) + "]");
   }
-  s += '\n';
+  t.end_row();
   for (std::size_t iz = 0; iz < z.size(); ++iz)
     for (std::size_t ir = 0; ir < r.size(); ++ir) {
-      append_csv_number(s, r[ir]);
-      s += ',';
-      append_csv_number(s, z[iz]);
-      for (const auto* c : cols) {
-        s += ',';
-        append_csv_number(s, (*c)[iz * r.size() + ir]);
-      }
-      s += '\n';
+      t.num(r[ir]).num(z[iz]);
+      for (const auto* c : cols) t.num((*c)[iz * r.size() + ir]);
+      t.end_row();
     }
-  return s;
+  return t.take();
 }
 
 // gzip through zlib (a Debian package, already linked by HDF5); written to a

@@ -5,13 +5,9 @@
 // results only (no paths, clocks or host names), so a study collected after a
 // local run and after the same runs as Slurm array tasks gives identical
 // files. Wall times go to study_timing.csv.
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -19,13 +15,14 @@
 #include <set>
 
 #include "analysis/block_statistics.hpp"
-#include "io/python_script.hpp"
-#include "study/study.hpp"
-#include "study/fits.hpp"
+#include "core/csv.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
+#include "io/python_script.hpp"
 #include "io/run_directory.hpp"
+#include "study/fits.hpp"
+#include "study/study.hpp"
 
 namespace shz::study {
 
@@ -69,21 +66,9 @@ struct Reader {
   }
 };
 
-std::string csv_num(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  // Shortest form that reads back to the same double.
-  char b[40];
-  const auto r = std::to_chars(b, b + sizeof b, x);
-  return std::string(b, r.ptr);
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
+// The study tables hold every number exactly (the shortest text that reads
+// back to the same double).
+csv::Table table() { return csv::Table(csv::Digits::Exact); }
 
 std::string join(const std::vector<std::string>& v, const std::string& sep) {
   std::string s;
@@ -215,13 +200,15 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
   }
 
   json jcases = json::array();
-  std::string csv = "index,name,case,X,seed";
-  for (const auto& ax : s.sweeps) (csv += ',') += csv_field(ax.label);
-  csv += ",status,run_status,same_as";
-  for (const auto& c : numeric_columns()) csv += std::string(",") + c.header;
-  csv += ",final_state_digest\n";
-  std::string timing =
-      "index,name,status,note,wall_seconds[s],shear_wall_seconds[s],threads,particle_steps_per_second\n";
+  csv::Table csv = table();
+  csv.field("index").field("name").field("case").field("X").field("seed");
+  for (const auto& ax : s.sweeps) csv.field(ax.label);
+  csv.field("status").field("run_status").field("same_as");
+  for (const auto& c : numeric_columns()) csv.field(c.header);
+  csv.field("final_state_digest").end_row();
+  csv::Table timing = table();
+  timing.row({"index", "name", "status", "note", "wall_seconds[s]", "shear_wall_seconds[s]", "threads",
+              "particle_steps_per_second"});
 
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const StudyCase& c = cases[i];
@@ -243,12 +230,11 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       } catch (const std::exception&) {
       }
     }
-    csv += std::to_string(c.index) + "," + csv_field(c.name) + "," + c.material_case + "," + csv_num(c.X) + "," +
-           std::to_string(seed);
+    csv.integer(c.index).field(c.name).field(c.material_case).num(c.X).integer(seed);
     json jsweep = json::object();
     for (std::size_t a = 0; a < s.sweeps.size(); ++a) {
       const auto& v = s.sweeps[a].values[c.sweep[a]];
-      (csv += ',') += csv_field(join(v, " "));
+      csv.field(join(v, " "));
       jsweep[s.sweeps[a].label] = v;
     }
     // What the run itself recorded, with its lock (docs/running.md, "Status"):
@@ -256,10 +242,10 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     // whose directory was never made has not started.
     const std::string run_status =
         fs::is_directory(d.dir) ? io::RunDirectory::status(d.dir).state : "not started";
-    csv += std::string(",") + state_name(d.state) + "," + csv_field(run_status) + "," + csv_field(same_as);
-    for (const auto& col : numeric_columns()) (csv += ',') += csv_num((col.optional ? quiet : r).num(col.path));
+    csv.field(state_name(d.state)).field(run_status).field(same_as);
+    for (const auto& col : numeric_columns()) csv.num((col.optional ? quiet : r).num(col.path));
     const std::string digest = fin && d.have ? r.str("final_state_digest") : "";
-    (csv += ',') += digest + "\n";
+    csv.field(digest).end_row();
 
     auto v = [&](const char* path) { return num_json(quiet.num(path)); };
     json jc = {
@@ -302,10 +288,10 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     jcases.push_back(jc);
 
     Reader t{d.have ? &d.res : nullptr, false, nullptr};
-    timing += std::to_string(c.index) + "," + csv_field(c.name) + "," + state_name(d.state) + "," +
-              csv_field(same_as.empty() ? "" : "same as " + same_as) + "," + csv_num(t.num("wall_seconds")) + "," +
-              csv_num(t.num("shear_wall_seconds")) + "," + csv_num(t.num("threads")) + "," +
-              csv_num(t.num("particle_steps_per_second")) + "\n";
+    timing.integer(c.index).field(c.name).field(state_name(d.state)).field(same_as.empty() ? "" : "same as " + same_as);
+    for (const char* k : {"wall_seconds", "shear_wall_seconds", "threads", "particle_steps_per_second"})
+      timing.num(t.num(k));
+    timing.end_row();
   }
 
   // The ensemble of each (material case, X, sweep): seeds pooled.
@@ -327,26 +313,22 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     }
     it->members.push_back(i);
   }
-  std::string ecsv = "case";
-  for (const auto& ax : s.sweeps) (ecsv += ',') += csv_field(ax.label);
-  ecsv += ",X,runs";
+  csv::Table ecsv = table();
+  ecsv.field("case");
+  for (const auto& ax : s.sweeps) ecsv.field(ax.label);
+  ecsv.field("X").field("runs");
   for (const auto& q : ensemble_quantities())
-    for (const char* part : {"", "_err", "_err_blocks", "_err_between"}) ecsv += std::string(",") + q.name + part;
-  ecsv += "\n";
+    for (const char* part : {"", "_err", "_err_blocks", "_err_between"}) ecsv.field(std::string(q.name) + part);
+  ecsv.end_row();
   json jens = json::array();
   std::vector<EnsembleMean> mu_points(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
-    std::string sweep_csv;
     json jsweep = json::object();
-    for (std::size_t a = 0; a < s.sweeps.size(); ++a) {
-      const auto& v = s.sweeps[a].values[p.sweep[a]];
-      jsweep[s.sweeps[a].label] = v;
-      (sweep_csv += ',') += csv_field(join(v, " "));
-    }
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) jsweep[s.sweeps[a].label] = s.sweeps[a].values[p.sweep[a]];
     json je = {{"case", p.material_case}, {"sweep", jsweep}, {"X", p.X}};
     int runs = 0;
-    std::string row;
+    std::vector<double> row;
     for (const auto& q : ensemble_quantities()) {
       std::vector<RunValue> vals;
       for (std::size_t i : p.members)
@@ -354,21 +336,29 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       const EnsembleMean e = ensemble_mean(vals);
       runs = std::max(runs, e.runs);
       if (std::string(q.name) == "mu") mu_points[k] = e;
-      for (double x : {e.mean, e.err, e.err_blocks, e.err_between}) (row += ',') += csv_num(x);
+      row.insert(row.end(), {e.mean, e.err, e.err_blocks, e.err_between});
       je[q.name] = {{"mean", num_json(e.mean)}, {"err", num_json(e.err)}, {"err_blocks", num_json(e.err_blocks)},
                     {"err_between", num_json(e.err_between)}, {"runs", e.runs}};
     }
     je["runs"] = runs;
-    ecsv += p.material_case + sweep_csv + "," + csv_num(p.X) + "," + std::to_string(runs) + row + "\n";
+    ecsv.field(p.material_case);
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) ecsv.field(join(s.sweeps[a].values[p.sweep[a]], " "));
+    ecsv.num(p.X).integer(runs);
+    for (double x : row) ecsv.num(x);
+    ecsv.end_row();
     jens.push_back(je);
   }
 
   // Fits of mu(X), one per material case and sweep combination, over the
   // ensemble points weighted by their errors.
   json jfits = json::array();
-  std::string fcsv = "case";
-  for (const auto& ax : s.sweeps) (fcsv += ',') += csv_field(ax.label);
-  fcsv += ",quantity,model,mu_0,mu_0_err,a,a_err,cov_mu_0_a,chi2,dof,n_points,weighted,error_scale,note\n";
+  csv::Table fcsv = table();
+  fcsv.field("case");
+  for (const auto& ax : s.sweeps) fcsv.field(ax.label);
+  for (const char* h : {"quantity", "model", "mu_0", "mu_0_err", "a", "a_err", "cov_mu_0_a", "chi2", "dof", "n_points",
+                        "weighted", "error_scale", "note"})
+    fcsv.field(h);
+  fcsv.end_row();
   std::vector<std::string> summary;
   std::set<std::pair<std::string, std::vector<int>>> groups_done;
   for (const auto& p0 : points) {
@@ -385,12 +375,7 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     const std::string formula = model == "linear" ? "mu = mu_0 + a X" : "mu = mu_0 + a X^2";
     const LineFit f = fit_line(x, y, e);
     json jsweep = json::object();
-    std::string sweep_csv;
-    for (std::size_t a = 0; a < s.sweeps.size(); ++a) {
-      const auto& v = s.sweeps[a].values[p0.sweep[a]];
-      jsweep[s.sweeps[a].label] = v;
-      (sweep_csv += ',') += csv_field(join(v, " "));
-    }
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) jsweep[s.sweeps[a].label] = s.sweeps[a].values[p0.sweep[a]];
     const double na = kNaN;
     json jf = {{"case", p0.material_case},
                {"sweep", jsweep},
@@ -409,11 +394,11 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
                {"error_scale", f.scale},
                {"note", f.note}};
     jfits.push_back(jf);
-    fcsv += p0.material_case + sweep_csv + ",mu," + csv_field(formula) + "," + csv_num(f.ok ? f.c0 : na) + "," +
-            csv_num(f.ok ? f.c0_err : na) + "," + csv_num(f.ok ? f.c1 : na) + "," + csv_num(f.ok ? f.c1_err : na) +
-            "," + csv_num(f.ok ? f.cov01 : na) + "," + csv_num(f.ok ? f.chi2 : na) + "," + std::to_string(f.dof) +
-            "," + std::to_string(f.n) + "," + (f.weighted ? "1" : "0") + "," + csv_num(f.scale) + "," +
-            csv_field(f.note) + "\n";
+    fcsv.field(p0.material_case);
+    for (std::size_t a = 0; a < s.sweeps.size(); ++a) fcsv.field(join(s.sweeps[a].values[p0.sweep[a]], " "));
+    fcsv.field("mu").field(formula);
+    for (double x : {f.c0, f.c0_err, f.c1, f.c1_err, f.cov01, f.chi2}) fcsv.num(f.ok ? x : na);
+    fcsv.integer(f.dof).integer(f.n).integer(f.weighted ? 1 : 0).num(f.scale).field(f.note).end_row();
     std::string line = "  " + p0.material_case;
     for (std::size_t a = 0; a < s.sweeps.size(); ++a) line += " " + s.sweeps[a].label + std::to_string(p0.sweep[a]);
     line += ": " + formula + ": ";
@@ -464,11 +449,11 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     }
     return d;
   };
-  io::write_file_atomic(s.out + "/study_results.csv", csv);
+  io::write_file_atomic(s.out + "/study_results.csv", csv.text());
   io::write_json_atomic(s.out + "/study_results.json", doc_for(s.out));
-  io::write_file_atomic(s.out + "/study_ensemble.csv", ecsv);
-  io::write_file_atomic(s.out + "/study_fits.csv", fcsv);
-  io::write_file_atomic(s.out + "/study_timing.csv", timing);
+  io::write_file_atomic(s.out + "/study_ensemble.csv", ecsv.text());
+  io::write_file_atomic(s.out + "/study_fits.csv", fcsv.text());
+  io::write_file_atomic(s.out + "/study_timing.csv", timing.text());
 
   for (const auto& [key, n] : missing)
     std::fprintf(stderr, "study: warning: %d finished case(s) have no %s in results.json: written as nan/null\n", n,
@@ -500,11 +485,11 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
   }
   if (!s.archive.empty()) {
     fs::create_directories(s.archive);
-    io::write_file_atomic(s.archive + "/study_results.csv", csv);
+    io::write_file_atomic(s.archive + "/study_results.csv", csv.text());
     io::write_json_atomic(s.archive + "/study_results.json", doc_for(s.archive));
-    io::write_file_atomic(s.archive + "/study_ensemble.csv", ecsv);
-    io::write_file_atomic(s.archive + "/study_fits.csv", fcsv);
-    io::write_file_atomic(s.archive + "/study_timing.csv", timing);
+    io::write_file_atomic(s.archive + "/study_ensemble.csv", ecsv.text());
+    io::write_file_atomic(s.archive + "/study_fits.csv", fcsv.text());
+    io::write_file_atomic(s.archive + "/study_timing.csv", timing.text());
     // A study with a report script draws the archive's figures itself.
     std::error_code ec;
     if (s.report.empty() && fs::is_directory(s.out + "/figures", ec))
