@@ -1,6 +1,6 @@
 #pragma once
-// Clocks and process figures for timing runs (`shearzone bench`,
-// bench_shear_cell): wall and CPU seconds, the machine's load, peak memory.
+// Clocks and process figures: the steady clock of the driver, the study,
+// the progress line and the benchmarks; CPU seconds, load, peak memory.
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -8,7 +8,8 @@
 
 namespace shz::io {
 
-// Seconds on the monotonic clock.
+// Seconds on the monotonic clock (std::chrono::steady_clock), the one every
+// duration and interval of a run, a study or a benchmark is measured with.
 inline double wall_seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

@@ -1,8 +1,9 @@
 #include "io/progress.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+
+#include "io/process_clock.hpp"
 
 namespace shz::io {
 
@@ -49,9 +50,7 @@ Progress::~Progress() {
 }
 
 double Progress::now() const {
-  if (clock_) return clock_();
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
+  return clock_ ? clock_() : wall_seconds_now();
 }
 
 double Progress::fraction(double done) const {

@@ -17,7 +17,7 @@ struct ProgressOptions {
   // Name of the progress variable in the line; empty: "lambda" for the
   // phase "shear", "t" otherwise.
   std::string quantity;
-  // Seconds on a monotonic clock; empty: std::chrono::steady_clock. Tests
+  // Seconds on a monotonic clock; empty: io::wall_seconds_now(). Tests
   // substitute a fake clock.
   std::function<double()> clock;
   std::FILE* out = stderr;

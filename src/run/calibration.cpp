@@ -1,9 +1,9 @@
 #include "run/calibration.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "core/rng.hpp"
+#include "io/process_clock.hpp"
 
 namespace shz::run {
 
@@ -28,9 +28,9 @@ Calibration calibrate(const Model& m, long max_particles, long steps) {
       }
   Engine e(std::move(p), m.cell.walls(), m.cell.wedge, m.table, m.engine_config());
   e.run(10);
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = io::wall_seconds_now();
   e.run(steps);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double sec = io::wall_seconds_now() - t0;
   Calibration c;
   c.particles = static_cast<long>(e.particles().size());
   c.steps_per_rebuild = static_cast<double>(e.steps()) / std::max(1L, e.rebuilds());

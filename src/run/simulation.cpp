@@ -4,9 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -21,8 +18,10 @@
 #include "run/snapshot_builder.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
+#include "io/process_clock.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
+#include "io/signal_guard.hpp"
 #include "io/source_version.hpp"
 
 namespace shz::run {
@@ -36,28 +35,6 @@ const std::vector<std::string>& resume_safe_keys() {
 }
 
 namespace {
-
-std::atomic<int> g_signals{0};
-extern "C" void on_signal(int) {
-  // First signal: finish the current chunk, checkpoint, exit. Second: now.
-  if (g_signals.fetch_add(1) >= 1) _exit(kExitInterrupted);
-}
-
-struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
-  SignalGuard() {
-    g_signals = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
 
 enum Phase : int { kSettle = 0, kShear = 1, kDone = 2 };
 
@@ -150,8 +127,9 @@ class Driver {
     if (req_.threads > 0) omp_set_num_threads(req_.threads);
     else if (m_.config.run.threads > 0) omp_set_num_threads(m_.config.run.threads);
     threads_ = omp_get_max_threads();
-    SignalGuard guard;
-    session_start_ = clock();
+    // First signal: finish the current chunk, checkpoint, exit. Second: now.
+    const io::SignalGuard guard(kExitInterrupted);
+    session_start_ = io::wall_seconds_now();
     last_checkpoint_ = session_start_;
     const long n_check = settle_check_steps(m_);
     const double settle_snap = m_.config.output.settle_snapshot_interval;
@@ -185,9 +163,9 @@ class Driver {
         chunk = std::min(chunk, m_.shear_steps() - ps);
         chunk = std::min(chunk, out_.steps_to_next_sample(ps));
       }
-      const double t0 = clock();
+      const double t0 = io::wall_seconds_now();
       if (chunk > 0) engine_->run(chunk);
-      const double t1 = clock();
+      const double t1 = io::wall_seconds_now();
       if (st_.phase == kShear) st_.shear_wall_seconds += t1 - t0;
       const long now = engine_->steps() - phase_start;
 
@@ -232,7 +210,7 @@ class Driver {
           return kExitOk;
         }
       }
-      if (g_signals.load() > 0) {
+      if (io::SignalGuard::count() > 0) {
         if (progress) progress->finish("interrupted");
         checkpoint("interrupted");
         dir_.record_status("interrupted", "interrupted by a signal at step " + std::to_string(engine_->steps()) +
@@ -242,16 +220,13 @@ class Driver {
         log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
         return kExitInterrupted;
       }
-      if (clock() - last_checkpoint_ >= m_.config.checkpoint.interval_s) checkpoint("interval");
+      if (io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s) checkpoint("interval");
     }
     finish_run();
     return kExitOk;
   }
 
  private:
-  static double clock() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
   double lambda_at(long shear_step) const { return std::abs(m_.omega) * m_.dt * static_cast<double>(shear_step); }
   void log(const std::string& s) { dir_.log(s); }
   void warn(const std::string& s) {
@@ -304,7 +279,7 @@ class Driver {
 
   DataBundle bundle() {
     DataBundle b = engine_->save();
-    st_.wall_seconds = wall_before_ + (clock() - session_start_);
+    st_.wall_seconds = wall_before_ + (io::wall_seconds_now() - session_start_);
     st_.save(b);
     out_.save(b);
     return b;
@@ -318,7 +293,7 @@ class Driver {
     auto list = checkpoint_files(dir_.dir());
     const std::size_t keep = static_cast<std::size_t>(std::max(1, m_.config.checkpoint.keep));
     for (std::size_t k = 0; k + keep < list.size(); ++k) fs::remove(list[k]);
-    last_checkpoint_ = clock();
+    last_checkpoint_ = io::wall_seconds_now();
     log("checkpoint (" + why + ") at step " + std::to_string(engine_->steps()) + ": " + name);
   }
 
@@ -344,7 +319,7 @@ class Driver {
     j["steps"] = engine_->steps();
     j["shear_steps"] = shear_steps;
     j["lambda_end"] = lambda_at(shear_steps);
-    st_.wall_seconds = wall_before_ + (clock() - session_start_);
+    st_.wall_seconds = wall_before_ + (io::wall_seconds_now() - session_start_);
     j["wall_seconds"] = st_.wall_seconds;
     j["shear_wall_seconds"] = st_.shear_wall_seconds;
     j["particle_steps_per_second"] =

@@ -20,7 +20,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -36,9 +35,11 @@
 #include "study/study.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
+#include "io/process_clock.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
 #include "io/runtime_env.hpp"
+#include "io/signal_guard.hpp"
 
 extern char** environ;
 
@@ -47,33 +48,6 @@ namespace shz::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<int> g_sig_count{0};
-std::atomic<int> g_last_sig{SIGTERM};
-extern "C" void on_study_signal(int sig) {
-  g_last_sig = sig;
-  g_sig_count.fetch_add(1);
-}
-
-struct SignalHandlers {
-  struct sigaction old_int {}, old_term {};
-  SignalHandlers() {
-    g_sig_count = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_study_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalHandlers() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::string timestamp() {
   const std::time_t t = std::time(nullptr);
@@ -296,7 +270,7 @@ std::string shell_line(const std::string& exe, const std::vector<std::string>& a
 // The study-level progress: a live line on a terminal, event lines always.
 class StudyProgress {
  public:
-  StudyProgress(std::size_t n, double total_cost, bool live) : n_(n), total_(total_cost), live_(live), t0_(now_s()) {}
+  StudyProgress(std::size_t n, double total_cost, bool live) : n_(n), total_(total_cost), live_(live), t0_(io::wall_seconds_now()) {}
 
   // done: finished cases (all sessions); cost_done: their cost plus the done
   // part of running cases; session: cost done by this session.
@@ -309,7 +283,7 @@ class StudyProgress {
   }
   std::string line() const {
     const double pct = total_ > 0 ? 100.0 * std::min(1.0, cost_done_ / total_) : 100.0;
-    const double t = now_s() - t0_;
+    const double t = io::wall_seconds_now() - t0_;
     std::string eta = "--";
     if (session_ > 0 && t > 0) eta = io::format_duration(std::max(0.0, total_ - cost_done_) * t / session_);
     char b[200];
@@ -326,7 +300,7 @@ class StudyProgress {
   }
   void draw(bool force = false) {
     if (!live_) return;
-    const double t = now_s();
+    const double t = io::wall_seconds_now();
     if (!force && t - last_ < 0.5) return;
     std::fprintf(stderr, "\r%s\x1b[K", line().c_str());
     std::fflush(stderr);
@@ -337,7 +311,7 @@ class StudyProgress {
     if (live_ && drawn_) std::fprintf(stderr, "\r%s\x1b[K\n", line().c_str());
     drawn_ = false;
   }
-  double elapsed() const { return now_s() - t0_; }
+  double elapsed() const { return io::wall_seconds_now() - t0_; }
 
  private:
   std::size_t n_, done_ = 0, running_ = 0, failed_ = 0;
@@ -410,7 +384,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
   std::size_t next = 0, failed = 0, interrupted_cases = 0, busy = 0;
   std::vector<std::string> failed_names;
   int forwarded = 0;
-  SignalHandlers handlers;
+  const io::SignalGuard signals;
 
   auto refresh = [&]() {
     double part = 0, part_session = 0;
@@ -427,7 +401,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
   };
 
   while (true) {
-    const bool stopping = g_sig_count.load() > 0;
+    const bool stopping = io::SignalGuard::count() > 0;
     while (!stopping && running.size() < static_cast<std::size_t>(jobs) && next < todo.size()) {
       const std::size_t k = todo[next++];
       const StudyCase& c = cases[k];
@@ -470,7 +444,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
       Child ch;
       ch.k = k;
       ch.lock = lock.lock;
-      ch.t_start = now_s();
+      ch.t_start = io::wall_seconds_now();
       ch.f0 = ch.f = plans[k].action == CasePlan::Resume ? shear_fraction(dir) : 0.0;
       ch.pid = spawn(exe, args, env, log);
       if (ch.pid < 0) {
@@ -490,13 +464,13 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
     if (running.empty()) break;
 
     // Forward each signal the study received (once per signal) to the children.
-    const int sigs = g_sig_count.load();
+    const int sigs = io::SignalGuard::count();
     if (sigs > forwarded) {
-      for (const auto& ch : running) kill(ch.pid, g_last_sig.load());
+      for (const auto& ch : running) kill(ch.pid, io::SignalGuard::last());
       if (forwarded == 0) {
         prog.event("study: interrupted; waiting for " + std::to_string(running.size()) +
                    " running case(s) to write a checkpoint");
-        study_log(s, "interrupted by signal " + std::to_string(g_last_sig.load()));
+        study_log(s, "interrupted by signal " + std::to_string(io::SignalGuard::last()));
       }
       forwarded = sigs;
     }
@@ -513,7 +487,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
       ch.lock.reset();
       const StudyCase& c = cases[ch.k];
       const int code = r < 0 ? run::kExitFailure : WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      const std::string dur = io::format_duration(now_s() - ch.t_start);
+      const std::string dur = io::format_duration(io::wall_seconds_now() - ch.t_start);
       const bool done = code == 0 && case_state(case_dir(s, c)) == CaseState::Finished;
       // Exit 2 with the case directory held by someone else: the child found
       // it taken between the check above and its start.
@@ -529,7 +503,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
         session_done += cost[ch.k] * (1.0 - ch.f0);
         study_log(s, "finished case " + std::to_string(c.index) + " " + c.name + " in " + dur);
         prog.event("study: finished " + c.name + " in " + dur + "; " + status());
-      } else if (code == run::kExitInterrupted || (g_sig_count.load() > 0 && code > 128)) {
+      } else if (code == run::kExitInterrupted || (io::SignalGuard::count() > 0 && code > 128)) {
         ++interrupted_cases;
         study_log(s, "interrupted case " + std::to_string(c.index) + " " + c.name);
         prog.event("study: interrupted " + c.name + " after " + dur + " (resumes on the next run)");
@@ -551,7 +525,7 @@ int run_local(const StudySpec& s, const std::vector<StudyCase>& cases, const Loc
   prog.end();
 
   const std::string elapsed = io::format_duration(prog.elapsed());
-  if (g_sig_count.load() > 0 || interrupted_cases > 0) {
+  if (io::SignalGuard::count() > 0 || interrupted_cases > 0) {
     std::fprintf(stderr,
                  "study: interrupted after %s with %zu/%zu cases finished; rerun 'shearzone study %s%s' to resume\n",
                  elapsed.c_str(), finished, n, s.file.c_str(), "");
