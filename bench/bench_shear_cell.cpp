@@ -31,9 +31,6 @@
 #include <string>
 #include <vector>
 
-#include "run/bed_preparation.hpp"
-#include "run/lammps_export.hpp"
-#include "run/model.hpp"
 #include "contact/contact_law.hpp"
 #include "core/constants.hpp"
 #include "core/rng.hpp"
@@ -41,6 +38,9 @@
 #include "io/config_loader.hpp"
 #include "io/process_clock.hpp"
 #include "io/runtime_env.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/lammps_export.hpp"
+#include "run/model.hpp"
 #include "setup/insertion.hpp"
 #include "setup/preparation.hpp"
 

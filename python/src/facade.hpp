@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/engine.hpp"
 #include "run/bed_preparation.hpp"
 #include "run/model.hpp"
-#include "engine/engine.hpp"
 
 namespace shz::py {
 

@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "run/simulation.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
 #include "io/source_version.hpp"
+#include "run/simulation.hpp"
 
 namespace shz::cli {
 

@@ -14,12 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "run/bed_preparation.hpp"
-#include "run/checkpoints.hpp"
 #include "cli/commands.hpp"
-#include "run/lammps_export.hpp"
-#include "run/model.hpp"
-#include "run/simulation.hpp"
 #include "engine/engine.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
@@ -27,6 +22,11 @@
 #include "io/progress.hpp"
 #include "io/runtime_env.hpp"
 #include "io/source_version.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/checkpoints.hpp"
+#include "run/lammps_export.hpp"
+#include "run/model.hpp"
+#include "run/simulation.hpp"
 
 namespace shz::cli {
 

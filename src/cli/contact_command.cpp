@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "run/contact_collision.hpp"
 #include "io/config_loader.hpp"
+#include "run/contact_collision.hpp"
 
 namespace shz::cli {
 

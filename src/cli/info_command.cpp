@@ -10,16 +10,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "run/calibration.hpp"
-#include "run/checkpoints.hpp"
 #include "cli/commands.hpp"
-#include "run/model.hpp"
 #include "contact/restitution_theory.hpp"
 #include "core/constants.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
+#include "run/calibration.hpp"
+#include "run/checkpoints.hpp"
+#include "run/model.hpp"
 
 namespace shz::cli {
 
@@ -31,16 +31,6 @@ struct InfoOptions {
   bool json = false;
   bool no_calibration = false;
 };
-
-// Settling is not known in advance; the estimate is the free fall of the
-// insertion column at the damped terminal speed plus the minimum settle time.
-double estimate_settle_time(const run::Model& m) {
-  double vol = 0;
-  vol += m.counts.A * kPi / 6 * std::pow(m.species[0].diameter, 3);
-  vol += m.counts.B * kPi / 6 * std::pow(m.species[1].diameter, 3);
-  const double column = vol / (m.config.prepare.insert_packing * m.cell.floor_area());
-  return std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
-}
 
 // What to do next, for each state of io::RunStatus.
 std::string next_step(const std::string& state, const std::string& dir, bool has_checkpoint) {
@@ -112,7 +102,7 @@ int run_info(const InfoOptions& o) {
   const double v_split = std::abs(m.omega) * c.cell.split_radius;
   const double tc_slow = hertz_contact_time(0.5 * mB, E_BB, 0.5 * RB, v_split);
   const double tc_fast = hertz_contact_time(0.5 * mB, E_BB, 0.5 * RB, 1.0);
-  const double settle_t = estimate_settle_time(m);
+  const double settle_t = run::estimate_settle_time(m);
   const long settle_steps = std::lround(settle_t / m.dt);
   const long shear_steps = m.shear_steps();
   const double ps = static_cast<double>(m.counts.total()) * (settle_steps + shear_steps);

@@ -2,8 +2,8 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "run/simulation.hpp"
 #include "io/config_loader.hpp"
+#include "run/simulation.hpp"
 
 namespace shz::cli {
 

@@ -6,9 +6,9 @@
 #include <iomanip>
 #include <stdexcept>
 
-#include "run/bed_preparation.hpp"
 #include "core/constants.hpp"
 #include "engine/engine.hpp"
+#include "run/bed_preparation.hpp"
 
 namespace shz::run {
 

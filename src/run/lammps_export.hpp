@@ -4,8 +4,8 @@
 // LAMMPS variables, so that both codes time the same particles.
 #include <string>
 
-#include "run/model.hpp"
 #include "core/data_bundle.hpp"
+#include "run/model.hpp"
 
 namespace shz::run {
 

@@ -1,11 +1,13 @@
 #include "run/model.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include "contact/restitution_theory.hpp"
+#include "core/constants.hpp"
 #include "io/config_loader.hpp"
 #include "setup/materials.hpp"
 
@@ -54,6 +56,14 @@ std::string model_fingerprint(const SimConfig& c) {
   k.checkpoint = d.checkpoint;
   k.source.clear();
   return io::config_hash(k) + ":" + std::to_string(m.counts.A) + ":" + std::to_string(m.counts.B);
+}
+
+double estimate_settle_time(const Model& m) {
+  double vol = 0;
+  vol += static_cast<double>(m.counts.A) * kPi / 6 * std::pow(m.species[0].diameter, 3);
+  vol += static_cast<double>(m.counts.B) * kPi / 6 * std::pow(m.species[1].diameter, 3);
+  const double column = vol / (m.config.prepare.insert_packing * m.cell.floor_area());
+  return std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
 }
 
 Engine make_engine(const Model& m, Particles p) {

@@ -43,6 +43,11 @@ Model build_model(const SimConfig& c);
 // `real`, `E_soft_mu_real` and `E_real_mu_soft` (all species A) share one.
 std::string model_fingerprint(const SimConfig& c);
 
+// Settling time [s] as `info` and a study's cost estimate it: the free fall
+// of the insertion column at the damped terminal speed (0.1 m/s), at least
+// prepare.settle_min_time. The real settling ends when the bed is still.
+double estimate_settle_time(const Model& m);
+
 // The engine for the model's cell, wedge, pair table and time step, holding
 // `p` (none: to restore a saved state into).
 Engine make_engine(const Model& m, Particles p = {});

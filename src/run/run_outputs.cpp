@@ -5,11 +5,11 @@
 #include "analysis/sample_schedule.hpp"
 #include "analysis/segregation.hpp"
 #include "analysis/snapshot_bundle.hpp"
-#include "run/snapshot_builder.hpp"
-#include "io/bundle_h5.hpp"
 #include "io/atomic_file.hpp"
+#include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
+#include "run/snapshot_builder.hpp"
 
 namespace shz::run {
 

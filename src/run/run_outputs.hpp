@@ -8,13 +8,13 @@
 
 #include "analysis/coarse_grainer.hpp"
 #include "analysis/window_series.hpp"
-#include "run/analysis_outputs.hpp"
-#include "run/model.hpp"
 #include "core/data_bundle.hpp"
 #include "engine/engine.hpp"
 #include "io/csv_writer.hpp"
 #include "io/run_directory.hpp"
 #include "io/vtu_writer.hpp"
+#include "run/analysis_outputs.hpp"
+#include "run/model.hpp"
 
 namespace shz::run {
 

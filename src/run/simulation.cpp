@@ -10,12 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "run/bed_preparation.hpp"
-#include "run/calibration.hpp"
-#include "run/checkpoints.hpp"
-#include "run/model.hpp"
-#include "run/run_outputs.hpp"
-#include "run/snapshot_builder.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
 #include "io/process_clock.hpp"
@@ -23,6 +17,12 @@
 #include "io/run_directory.hpp"
 #include "io/signal_guard.hpp"
 #include "io/source_version.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/calibration.hpp"
+#include "run/checkpoints.hpp"
+#include "run/model.hpp"
+#include "run/run_outputs.hpp"
+#include "run/snapshot_builder.hpp"
 
 namespace shz::run {
 

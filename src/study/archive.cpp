@@ -10,9 +10,9 @@
 #include <stdexcept>
 
 #include "core/csv.hpp"
-#include "study/study.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bundle_h5.hpp"
+#include "study/study.hpp"
 
 namespace shz::study {
 

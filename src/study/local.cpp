@@ -31,8 +31,6 @@
 #include <sstream>
 #include <thread>
 
-#include "run/simulation.hpp"
-#include "study/study.hpp"
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
 #include "io/process_clock.hpp"
@@ -40,6 +38,8 @@
 #include "io/run_directory.hpp"
 #include "io/runtime_env.hpp"
 #include "io/signal_guard.hpp"
+#include "run/simulation.hpp"
+#include "study/study.hpp"
 
 extern char** environ;
 

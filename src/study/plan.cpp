@@ -125,15 +125,7 @@ CasePlan plan_case(const StudySpec& s, const StudyCase& c, bool restart_stale) {
 double case_cost(const StudySpec& s, const StudyCase& c) {
   try {
     const run::Model m = run::build_model(case_config(s, c));
-    // Settling as `shearzone info` estimates it: the free fall of the
-    // insertion column at the damped terminal speed (0.1 m/s), at least
-    // prepare.settle_min_time.
-    double vol = 0;
-    vol += static_cast<double>(m.counts.A) * M_PI / 6 * std::pow(m.species[0].diameter, 3);
-    vol += static_cast<double>(m.counts.B) * M_PI / 6 * std::pow(m.species[1].diameter, 3);
-    const double column = vol / (m.config.prepare.insert_packing * m.cell.floor_area());
-    const double settle_time = std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
-    const double settle_steps = settle_time / m.dt;
+    const double settle_steps = run::estimate_settle_time(m) / m.dt;
     return static_cast<double>(m.counts.total()) * (static_cast<double>(m.shear_steps()) + settle_steps);
   } catch (const std::exception&) {
     return 1.0;

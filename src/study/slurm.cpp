@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "study/study.hpp"
 #include "io/atomic_file.hpp"
+#include "study/study.hpp"
 
 namespace shz::study {
 
