@@ -118,16 +118,17 @@ def test_reading_is_lazy_and_missing_files_say_so(run, tmp_path):
 
 
 def test_an_added_output_is_one_line(run, tmp_path):
-    # How a new table (e.g. an evolution.csv per lambda window) joins Run: one _Table line.
+    # How a new table joins Run: one _Table line. (A name no run writes, so
+    # that the run's own directory lacks it.)
     from shearzone._run import _Table
 
-    class RunWithEvolution(sz.Run):
-        evolution = _Table("evolution.csv")
+    class RunWithHistory(sz.Run):
+        history = _Table("history.csv")
 
-    d = tmp_path / "with_evolution"
+    d = tmp_path / "with_history"
     shutil.copytree(run.path, d, ignore=shutil.ignore_patterns("samples", "checkpoints", "snapshots*"))
-    (d / "evolution.csv").write_text("lambda[rad],W[m]\n0.1,0.002\n0.2,nan\n")
-    ev = RunWithEvolution(d).evolution
+    (d / "history.csv").write_text("lambda[rad],W[m]\n0.1,0.002\n0.2,nan\n")
+    ev = RunWithHistory(d).history
     assert list(ev["W"].isna()) == [False, True] and ev.attrs["units"] == {"lambda": "rad", "W": "m"}
-    with pytest.raises(sz.MissingOutput, match="has no evolution.csv"):
-        RunWithEvolution(run.path).evolution
+    with pytest.raises(sz.MissingOutput, match="has no history.csv"):
+        RunWithHistory(run.path).history
