@@ -14,11 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/bed_preparation.hpp"
 #include "cli/commands.hpp"
-#include "cli/lammps_export.hpp"
-#include "cli/model.hpp"
-#include "cli/simulation.hpp"
 #include "engine/engine.hpp"
 #include "io/bundle_h5.hpp"
 #include "io/config_loader.hpp"
@@ -26,6 +22,11 @@
 #include "io/progress.hpp"
 #include "io/runtime_env.hpp"
 #include "io/source_version.hpp"
+#include "run/bed_preparation.hpp"
+#include "run/checkpoints.hpp"
+#include "run/lammps_export.hpp"
+#include "run/model.hpp"
+#include "run/simulation.hpp"
 
 namespace shz::cli {
 
@@ -44,21 +45,8 @@ struct BenchOptions {
   std::string kernel;         // pair kernel (empty: SHZ_PAIR_KERNEL, then auto)
 };
 
-// What decides the prepared bed: the resolved config without the keys that
-// only matter after preparation (the stored state is reusable across them).
-std::string bed_hash(const SimConfig& c) {
-  SimConfig k = c;
-  const SimConfig d = io::default_sim_config();
-  k.run.lambda_end = d.run.lambda_end;
-  k.run.threads = d.run.threads;
-  k.checkpoint = d.checkpoint;
-  k.output = d.output;
-  k.analysis = d.analysis;
-  return io::config_hash(k);
-}
-
-PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
-  const std::string hash = bed_hash(m.config);
+run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {
+  const std::string hash = run::state_hash(m.config, run::SavedState::Bed);
   loaded = false;
   if (!o.state.empty() && fs::exists(o.state)) {
     const DataBundle b = io::read_bundle_h5(o.state);
@@ -66,7 +54,7 @@ PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
     if (it == b.attrs.end() || it->second != hash)
       throw std::invalid_argument("--state " + o.state +
                                   " holds a bed prepared under another configuration; delete it or name another file");
-    PreparedBed p = load_bed_info(b);
+    run::PreparedBed p = run::load_bed_info(b);
     p.state = b.extract_prefixed("state");
     loaded = true;
     return p;
@@ -79,12 +67,12 @@ PreparedBed obtain_bed(const Model& m, const BenchOptions& o, bool& loaded) {
     ex << "KE/(m g d) " << std::scientific << measure;
     progress.update(t, ex.str());
   };
-  PreparedBed p = prepare_bed(m, 0.0, show);
+  run::PreparedBed p = run::prepare_bed(m, 0.0, show);
   progress.finish();
   if (!o.state.empty()) {
     DataBundle b;
     b.insert_prefixed("state", p.state);
-    store_bed_info(b, p);
+    run::store_bed_info(b, p);
     b.attrs["bench/bed_hash"] = hash;
     b.attrs["bench/config"] = io::resolved_config_toml(m.config);
     io::write_bundle_h5(o.state, b);
@@ -104,7 +92,7 @@ int run_bench(const BenchOptions& o) {
   if (o.steps < 0) throw std::invalid_argument("--steps must be >= 0 (got " + std::to_string(o.steps) + ")");
   if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + std::to_string(o.threads) + ")");
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
-  Model m = build_model(c);  // bad input fails here, before anything runs or is written
+  run::Model m = run::build_model(c);  // bad input fails here, before anything runs or is written
   if (!o.kernel.empty()) {
     try {
       m.pair_kernel = parse_supported_pair_kernel(o.kernel);
@@ -121,7 +109,7 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
   bool loaded = false;
-  const PreparedBed bed = obtain_bed(m, o, loaded);
+  const run::PreparedBed bed = obtain_bed(m, o, loaded);
   // A cached bed is reused whatever code prepared it (it is what makes
   // timings of two commits comparable); but its settling, and so the digests
   // after shearing, are that code's. (--json: bed.prepared_by.)
@@ -131,35 +119,35 @@ int run_bench(const BenchOptions& o) {
               << "; digests can differ from those of a bed prepared now (delete the file to prepare it again)\n";
   if (!o.lammps.empty()) {
     int copies = 1;
-    const DataBundle full = replicate_to_full_cell(m, bed.state, copies);
-    write_lammps_data(o.lammps, m, full,
+    const DataBundle full = run::replicate_to_full_cell(m, bed.state, copies);
+    run::write_lammps_data(o.lammps, m, full,
                       "LAMMPS data file from shearzone bench: " + c.source + ", settled" +
                           (copies > 1 ? ", replicated " + std::to_string(copies) + "x to the full cell" : ""));
     if (!o.json) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
   }
 
-  Engine e = make_engine(m);
+  Engine e = run::make_engine(m);
   e.restore(bed.state);
-  if (o.steps > 0 && e.config().prefetch_from < 0) {
+  if (o.steps > 0 && e.profile().tunes()) {
     // The prefetch's timing trial (engine/prefetch_tuner.hpp) runs here,
     // untimed, on the bed itself, which is then restored with the trial's
     // decision: the timed steps are the bed's as without it, and as in a
     // long run, where a trial every 20 000 steps costs ~0.1 %, rather than
     // a short timing of which the trial would be half.
-    for (int k = 0; k < 40 && !e.prefetch_tuner().tuned(); ++k) e.run(50);
-    const PrefetchTuner trial = e.prefetch_tuner();
+    for (int k = 0; k < 40 && !e.profile().tuner().tuned(); ++k) e.run(50);
+    const PrefetchTuner trial = e.profile().tuner();
     e.restore(bed.state);
-    e.adopt_prefetch_trial(trial);
+    e.profile().adopt_trial(trial);
   }
   // The bed's own digest, before the timed steps: tells apart, between two
   // machines whose runs end on different digests, whether the beds differ.
   const std::string bed_digest = e.digest();
   const long n = static_cast<long>(e.particles().size());
   const long r0 = e.rebuilds();
-  e.reset_phase_times();
+  e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
   // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
-  // cli/simulation.cpp): the last step of each run() stores every pair's
+  // run/simulation.cpp): the last step of each run() stores every pair's
   // results, so the benchmark stores as often as a real run does.
   const bool tty = !o.json && isatty(fileno(stderr));
   io::ProgressOptions po;
@@ -175,7 +163,7 @@ int run_bench(const BenchOptions& o) {
   }
   const double seconds = io::wall_seconds_now() - t0, cpu = io::process_cpu_seconds_now() - c0;
   progress.finish();
-  const PhaseTimes ph = e.phase_times();
+  const PhaseTimes ph = e.profile().phases();
   const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
   const PairCounts pc = count_pairs(e);
   const EngineStats st = e.stats();
@@ -206,13 +194,13 @@ int run_bench(const BenchOptions& o) {
       {"steps", o.steps},
       {"threads", threads},
       {"kernel", pair_kernel_name(e.pair_kernel())},
-      {"prefetch_from", e.config().prefetch_from},
+      {"prefetch_from", e.profile().prefetch_from()},
       // the pair loop's prefetch at the end of the run, and (prefetch_from =
       // -1) the last timing trial's mean seconds per pair loop each way
       {"prefetch",
-       {{"on", e.prefetching()}, {"tuned", e.config().prefetch_from < 0 && e.prefetch_tuner().tuned()},
-        {"trial_seconds_on", e.prefetch_tuner().mean_seconds(true)},
-        {"trial_seconds_off", e.prefetch_tuner().mean_seconds(false)}}},
+       {{"on", e.prefetching()}, {"tuned", e.profile().tunes() && e.profile().tuner().tuned()},
+        {"trial_seconds_on", e.profile().tuner().mean_seconds(true)},
+        {"trial_seconds_off", e.profile().tuner().mean_seconds(false)}}},
       {"wall_seconds", seconds},
       {"cpu_seconds", cpu},
       {"particle_steps_per_second", ps},

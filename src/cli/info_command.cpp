@@ -10,15 +10,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "cli/calibration.hpp"
 #include "cli/commands.hpp"
-#include "cli/model.hpp"
 #include "contact/restitution_theory.hpp"
 #include "core/constants.hpp"
 #include "io/config_loader.hpp"
 #include "io/json_io.hpp"
 #include "io/progress.hpp"
 #include "io/run_directory.hpp"
+#include "run/calibration.hpp"
+#include "run/checkpoints.hpp"
+#include "run/model.hpp"
 
 namespace shz::cli {
 
@@ -30,16 +31,6 @@ struct InfoOptions {
   bool json = false;
   bool no_calibration = false;
 };
-
-// Settling is not known in advance; the estimate is the free fall of the
-// insertion column at the damped terminal speed plus the minimum settle time.
-double estimate_settle_time(const Model& m) {
-  double vol = 0;
-  vol += m.counts.A * kPi / 6 * std::pow(m.species[0].diameter, 3);
-  vol += m.counts.B * kPi / 6 * std::pow(m.species[1].diameter, 3);
-  const double column = vol / (m.config.prepare.insert_packing * m.cell.floor_area());
-  return std::max(m.config.prepare.settle_min_time, column / 0.1 + 0.1);
-}
 
 // What to do next, for each state of io::RunStatus.
 std::string next_step(const std::string& state, const std::string& dir, bool has_checkpoint) {
@@ -61,13 +52,7 @@ int run_dir_info(const InfoOptions& o) {
     } catch (const std::exception&) {  // st.message says why
     }
   }
-  std::vector<fs::path> ckpts;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir.path("checkpoints"), ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string n = it->path().filename().string();
-    if (n.rfind("ckpt_", 0) == 0 && it->path().extension() == ".h5") ckpts.push_back(it->path());
-  }
-  std::sort(ckpts.begin(), ckpts.end());
+  const std::vector<fs::path> ckpts = run::checkpoint_files(dir.dir());
   const std::string newest = ckpts.empty() ? "" : "checkpoints/" + ckpts.back().filename().string();
   const std::string digest = res.is_object() ? res.value("final_state_digest", std::string()) : std::string();
   const std::string next = next_step(st.state, o.config, !newest.empty());
@@ -108,7 +93,7 @@ int run_dir_info(const InfoOptions& o) {
 int run_info(const InfoOptions& o) {
   if (!o.config.empty() && std::filesystem::is_directory(o.config)) return run_dir_info(o);
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
-  const Model m = build_model(c);
+  const run::Model m = run::build_model(c);
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const int threads = omp_get_max_threads();
   const Species& B = m.species[1];
@@ -117,12 +102,12 @@ int run_info(const InfoOptions& o) {
   const double v_split = std::abs(m.omega) * c.cell.split_radius;
   const double tc_slow = hertz_contact_time(0.5 * mB, E_BB, 0.5 * RB, v_split);
   const double tc_fast = hertz_contact_time(0.5 * mB, E_BB, 0.5 * RB, 1.0);
-  const double settle_t = estimate_settle_time(m);
+  const double settle_t = run::estimate_settle_time(m);
   const long settle_steps = std::lround(settle_t / m.dt);
   const long shear_steps = m.shear_steps();
   const double ps = static_cast<double>(m.counts.total()) * (settle_steps + shear_steps);
-  Calibration cal;
-  if (!o.no_calibration) cal = calibrate(m);
+  run::Calibration cal;
+  if (!o.no_calibration) cal = run::calibrate(m);
   const double wall = cal.particle_steps_per_second > 0 ? ps / cal.particle_steps_per_second : 0;
   const double mem = cal.bytes_per_particle * m.counts.total();
   if (o.json) {
