@@ -684,12 +684,16 @@ class Archive:
                 num += (len(v) - 1) * (np.var(v, ddof=1) - np.mean(e * e))
                 den += len(v) - 1
             self._floor[q] = math.sqrt(max(0.0, num / den)) if den > 0 else NAN
-            # Until this archive has seeds of its own, a sibling's (the same
-            # wedge through another window) stands in.
+            # A sibling's (the same wedge through another window, with seeds
+            # at a mixed X) stands in where this archive has no seeds, and
+            # bounds it from below otherwise: seeds at X = 0 alone scatter
+            # less than a mixture's.
             fb = getattr(self, "floor_fallback", None)
-            if not isfin(self._floor[q]) and fb is not None:
-                self._floor[q] = fb.realisation_sd(q)
-                self.floor_note = "the realisation spread of %s" % fb.label
+            if fb is not None:
+                f = fb.realisation_sd(q)
+                if isfin(f) and not (isfin(self._floor[q]) and self._floor[q] >= f):
+                    self._floor[q] = f
+                    self.floor_note = "the larger of this study's and %s's realisation spread" % fb.label
         return self._floor[q]
 
     def ens(self, case, X, q):
