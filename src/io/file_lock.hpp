@@ -14,7 +14,7 @@ namespace shz::io {
 struct LockHolder {
   long pid = 0;  // 0: not known (the holder had not written the file yet)
   std::string host, command, since;
-  // "process 1234 on host h (shearzone run since 2026-01-01T12:00:00)"
+  // "process PID on host H (COMMAND since ISO-TIME)"
   std::string describe() const;
 };
 

@@ -145,8 +145,13 @@ RunDirectory RunDirectory::open_for_writing(const std::string& dir, const std::s
 }
 
 RunStatus RunDirectory::status(const std::string& dir) {
-  const RunDirectory rd = open(dir);
   RunStatus st;
+  std::error_code ec;
+  if (!fs::exists(dir, ec) && !ec) {
+    st.state = "not started";
+    return st;
+  }
+  const RunDirectory rd = open(dir);
   st.lock = FileLock::probe(rd.path(kLockFile));
   bool digest = false;
   if (rd.exists("results.json")) {

@@ -51,7 +51,8 @@ class RunDirectory {
   // in '/' are directories; "fields.*" matches any file starting "fields.".
   static const std::vector<std::string>& owned_outputs();
 
-  // The status of the run in `dir`, from results.json and the lock.
+  // The status of the run in `dir`, from results.json and the lock; a
+  // directory that does not exist has "not started".
   static RunStatus status(const std::string& dir);
 
   const std::string& dir() const { return dir_; }

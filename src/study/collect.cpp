@@ -238,10 +238,8 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
       jsweep[s.sweeps[a].label] = v;
     }
     // What the run itself recorded, with its lock (docs/running.md, "Status"):
-    // running, finished, interrupted, failed, died, not started. A case
-    // whose directory was never made has not started.
-    const std::string run_status =
-        fs::is_directory(d.dir) ? io::RunDirectory::status(d.dir).state : "not started";
+    // running, finished, interrupted, failed, died, not started.
+    const std::string run_status = io::RunDirectory::status(d.dir).state;
     csv.field(state_name(d.state)).field(run_status).field(same_as);
     for (const auto& col : numeric_columns()) csv.num((col.optional ? quiet : r).num(col.path));
     const std::string digest = fin && d.have ? r.str("final_state_digest") : "";
