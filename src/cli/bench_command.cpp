@@ -45,15 +45,39 @@ struct BenchOptions {
   std::string kernel;         // pair kernel (empty: SHZ_PAIR_KERNEL, then auto)
 };
 
+// Refuses a cached bed prepared under other physics. The bed's own resolved
+// config is re-read with today's schema and compared key by key, so keys
+// added since it was written (with their defaults on both sides) do not
+// make it stale; only a bed without one falls back to the stored hash.
+void check_bed_config(const DataBundle& b, const SimConfig& config, const std::string& hash, const std::string& path) {
+  const std::string refuse = "--state " + path + " holds a bed prepared under another configuration";
+  const std::string advice = "; delete it or name another file";
+  auto text = b.attrs.find("bench/config");
+  if (text == b.attrs.end()) {
+    auto it = b.attrs.find("bench/bed_hash");
+    if (it == b.attrs.end() || it->second != hash) throw std::invalid_argument(refuse + advice);
+    return;
+  }
+  SimConfig stored;
+  try {
+    stored = io::load_config_string(text->second, path + " (bench/config)");
+  } catch (const io::ConfigError& e) {
+    throw std::invalid_argument(refuse + " that this build cannot read (" + e.what() + ")" + advice);
+  }
+  const std::vector<std::string> diff = run::state_differences(stored, config, run::SavedState::Bed);
+  if (diff.empty()) return;
+  std::string keys;
+  for (std::size_t k = 0; k < diff.size() && k < 5; ++k) keys += (k ? ", " : "") + diff[k];
+  if (diff.size() > 5) keys += ", ...";
+  throw std::invalid_argument(refuse + " (differs in " + keys + ")" + advice);
+}
+
 run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {
   const std::string hash = run::state_hash(m.config, run::SavedState::Bed);
   loaded = false;
   if (!o.state.empty() && fs::exists(o.state)) {
     const DataBundle b = io::read_bundle_h5(o.state);
-    auto it = b.attrs.find("bench/bed_hash");
-    if (it == b.attrs.end() || it->second != hash)
-      throw std::invalid_argument("--state " + o.state +
-                                  " holds a bed prepared under another configuration; delete it or name another file");
+    check_bed_config(b, m.config, hash, o.state);
     run::PreparedBed p = run::load_bed_info(b);
     p.state = b.extract_prefixed("state");
     loaded = true;

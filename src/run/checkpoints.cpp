@@ -26,7 +26,10 @@ std::string checkpoint_name(long step) {
   return name;
 }
 
-std::string state_hash(const SimConfig& c, SavedState what) {
+namespace {
+
+// c with the keys reset that cannot have changed the saved state.
+SimConfig state_keys(const SimConfig& c, SavedState what) {
   SimConfig k = c;
   const SimConfig d = io::default_sim_config();
   k.run.lambda_end = d.run.lambda_end;
@@ -36,7 +39,15 @@ std::string state_hash(const SimConfig& c, SavedState what) {
     k.output = d.output;
     k.analysis = d.analysis;
   }
-  return io::config_hash(k);
+  return k;
+}
+
+}  // namespace
+
+std::string state_hash(const SimConfig& c, SavedState what) { return io::config_hash(state_keys(c, what)); }
+
+std::vector<std::string> state_differences(const SimConfig& a, const SimConfig& b, SavedState what) {
+  return io::config_differences(state_keys(a, what), state_keys(b, what));
 }
 
 }  // namespace shz::run

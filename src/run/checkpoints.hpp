@@ -21,5 +21,8 @@ std::string checkpoint_name(long step);
 // output.* and analysis.*, which act only once shearing starts.
 enum class SavedState { Checkpoint, Bed };
 std::string state_hash(const SimConfig& c, SavedState what);
+// The dotted keys in which the saved states of a and b differ (those keys
+// reset alike): empty exactly when their state_hash agree.
+std::vector<std::string> state_differences(const SimConfig& a, const SimConfig& b, SavedState what);
 
 }  // namespace shz::run

@@ -127,6 +127,32 @@ TEST(BenchCommand, RefusesAStateOfAnotherConfigAndKeepsIt) {
   fs::remove_all(dir);
 }
 
+TEST(BenchCommand, ABedOfAnOlderSchemaServesTheSamePhysics) {
+  // An older build wrote the bed: its resolved config lacks a key added since
+  // (analysis.blocks stands in for one) and its stored hash is that build's.
+  // The physics is the same, so the bed is used; a physics change is named.
+  const std::string dir = fresh_dir("bench_schema");
+  fs::create_directories(dir);
+  const std::string state = dir + "/bed.h5";
+  int code = -1;
+  bench_json("--steps 0 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  shz::DataBundle bed = shz::io::read_bundle_h5(state);
+  std::string& text = bed.attrs.at("bench/config");
+  const std::size_t at = text.find("\nblocks = ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.erase(at, text.find('\n', at + 1) - at);
+  bed.attrs["bench/bed_hash"] = "0000000000000000";
+  shz::io::write_bundle_h5(state, bed);
+  const nlohmann::json j = bench_json("--steps 10 --state " + state, code);
+  ASSERT_EQ(code, 0);
+  EXPECT_TRUE(j["bed"]["loaded_from_state"].get<bool>());
+  const CmdResult r = run_cli("bench " + tiny_config() + " --steps 10 --set sample.seed=6 --state " + state);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("another configuration (differs in sample.seed)"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(BenchCommand, WritesTheFullCellForLammps) {
   const std::string dir = fresh_dir("bench_lammps");
   fs::create_directories(dir);
