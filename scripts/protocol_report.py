@@ -1405,7 +1405,8 @@ def fig_wedge_vs_full(A, F, outdir, xs=(0.5, 0.0)):
     rows = (("W", r"$W$ [mm]", 1e3), ("R_c", r"$R_c$ [mm]", 1e3), ("mu", r"$\mu$", 1.0))
     seed_cols = {1: "tab:blue", 2: "tab:orange", 3: "tab:green"}
     for j, X in enumerate(xs):
-        full = F.run("real", X, 1) if F else None
+        fulls = F.runs("real", X) if F else []
+        full = fulls[0] if fulls else None
         wedge = A.runs("real", X)
         for i, (q, lab, sc) in enumerate(rows):
             ax = axes[i, j]
@@ -1420,11 +1421,14 @@ def fig_wedge_vs_full(A, F, outdir, xs=(0.5, 0.0)):
                 ax.errorbar(mid, v * sc, yerr=np.where(np.isfinite(e), e, 0) * sc, color=c, lw=0.8, ms=2,
                             marker="o", elinewidth=0.5, capsize=1)
                 drawn = True
-            s = evolution_series(full, q) if full else None
-            if s is not None:
+            for r in fulls:  # seed 1 black squares, seed 2 grey diamonds
+                s = evolution_series(r, q)
+                if s is None:
+                    continue
                 mid, _, v, e = s
-                ax.errorbar(mid, v * sc, yerr=np.where(np.isfinite(e), e, 0) * sc, color="k", lw=1.6, ms=3,
-                            marker="s", elinewidth=0.7, capsize=1.5)
+                ax.errorbar(mid, v * sc, yerr=np.where(np.isfinite(e), e, 0) * sc,
+                            color="k" if r.seed == 1 else "0.45", lw=1.6, ms=3,
+                            marker="s" if r.seed == 1 else "D", elinewidth=0.7, capsize=1.5)
                 drawn = True
             if not drawn:
                 no_data(ax)
@@ -1438,8 +1442,9 @@ def fig_wedge_vs_full(A, F, outdir, xs=(0.5, 0.0)):
         axes[-1, j].set_xlabel(r"$\lambda$ [rad] (window centre)")
     h = [Line2D([], [], color=c, marker="o", ms=2, lw=0.8, label="wedge 30°, seed %d" % s) for s, c in seed_cols.items()]
     h += [Line2D([], [], color="k", marker="s", ms=3, lw=1.6, label="full 360° cell"),
+          Line2D([], [], color="0.45", marker="D", ms=3, lw=1.6, label="full cell, seed 2"),
           Patch(color="0.88", label=r"comparison window $\lambda$ 25–40")]
-    fig.legend(handles=h, loc="upper center", ncol=5, frameon=False, fontsize=7, bbox_to_anchor=(0.5, 0.985))
+    fig.legend(handles=h, loc="upper center", ncol=4, frameon=False, fontsize=7, bbox_to_anchor=(0.5, 0.985))
     fig.suptitle(r"Wedge against full cell: 2.5-rad evolution windows (error bars: fit errors)", fontsize=9, y=1.0)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     save(fig, outdir, "wedge_vs_full")
@@ -1781,6 +1786,20 @@ def section_claims(A, st):
     return "\n".join(out)
 
 
+def seeds_label(n):
+    return "%d seed%s" % (n, "" if n == 1 else "s")
+
+
+def full_cell_main(runs, q):
+    """The full cell's main window (lambda 25-40) for quantity q: one seed's
+    value ± block error, or several seeds pooled as the ensemble (pool_runs).
+    No realisation floor is added: the wedge seeds' spread does not apply to
+    a cell of 12 times more particles. Returns (mean, err, n)."""
+    vk, bk, fk = ENSEMBLE_Q[q]
+    vals = [r.value(vk, (bk, fk)) for r in runs]
+    return pool_runs([v[0] for v in vals], [v[1] for v in vals])
+
+
 def section_wedge_full(A, F, W40=None):
     out = ["### Reduced setting against the full cell", ""]
     if F is None:
@@ -1794,18 +1813,18 @@ def section_wedge_full(A, F, W40=None):
                 "as the ensemble; the full cell: its main window ± block error):", ""]
         rows = []
         for X in (0.5, 0.0):
-            full = F.run("real", X, 1)
+            full = F.runs("real", X)
             for q, name, fmt in (("W", "W at z_top [mm]", f_mm), ("R_c", "R_c at z_top [mm]", f_mm), ("mu", "μ", f_mu)):
                 wv, we = W40.ens("real", X, q)
-                vk, bk, fk = ENSEMBLE_Q[q]
-                fv, fe = full.value(vk, (bk, fk)) if full else (NAN, NAN)
+                fv, fe, fn = full_cell_main(full, q)
                 d, de = difference(wv, we, fv, fe)
                 sg = n_sigma(d, de)
                 if isfin(sg):
                     main_ok.append(abs(sg) <= 2)
                 rows.append(["X = %g: %s" % (X, name),
                              "%s (%d seeds)" % (fmt(wv, we), W40.ens_runs("real", X)) if isfin(wv) else NO_DATA,
-                             fmt(fv, fe) if isfin(fv) else NO_DATA, ("%+.1f" % sg) if isfin(sg) else NO_DATA])
+                             "%s (%s)" % (fmt(fv, fe), seeds_label(fn)) if isfin(fv) else NO_DATA,
+                             ("%+.1f" % sg) if isfin(sg) else NO_DATA])
         out += [md_table(["quantity", "wedge, λ 25–40", "full cell, λ 25–40", "difference / combined error"], rows), ""]
         if main_ok:
             out += ["**Main windows: the wedge is %sfaithful within 2 combined σ** (%d of %d comparisons within 2σ)."
@@ -1816,27 +1835,27 @@ def section_wedge_full(A, F, W40=None):
             "cell's main window (λ 25–40) ± block error.", ""]
     faithful = []
     for X in (0.5, 0.0):
-        full = F.run("real", X, 1)
+        full = F.runs("real", X)
         wedge = A.runs("real", X)
-        out.append("**X = %g** (wedge: %d seed%s%s)" % (X, len(wedge), "" if len(wedge) == 1 else "s",
-                                                       "" if full else "; no full-cell run"))
+        out.append("**X = %g** (wedge: %d seed%s; full cell: %s)" % (X, len(wedge), "" if len(wedge) == 1 else "s",
+                                                                   seeds_label(len(full)) if full else "no run"))
         out.append("")
         rows = []
         for q, name, fmt in (("W", "W at z_top [mm]", f_mm), ("R_c", "R_c at z_top [mm]", f_mm), ("mu", "μ", f_mu)):
             per = [evolution_window_mean(r, q, 25.0, 37.5) for r in wedge]
             wv, we, wn = pool_runs([p[0] for p in per], [p[1] for p in per])
-            fv, fe, fn = evolution_window_mean(full, q, 25.0, 37.5) if full else (NAN, NAN, 0)
+            fper = [evolution_window_mean(r, q, 25.0, 37.5) for r in full]
+            fv, fe, fn = pool_runs([p[0] for p in fper], [p[1] for p in fper])
             d, de = difference(wv, we, fv, fe)
             s = n_sigma(d, de)
             if isfin(s):
                 faithful.append(abs(s) <= 2)
-            vk, bk, fk = ENSEMBLE_Q[q]
-            mv, me = full.value(vk, (bk, fk)) if full else (NAN, NAN)
+            mv, me, mn = full_cell_main(full, q)
             rows.append([name, "%s (%d seeds)" % (fmt(wv, we), wn) if wn else NO_DATA,
-                         "%s (%d windows)" % (fmt(fv, fe), fn) if fn else NO_DATA,
+                         "%s (%s)" % (fmt(fv, fe), seeds_label(fn)) if fn else NO_DATA,
                          ("%+.1f" % s) if isfin(s) else NO_DATA, fmt(mv, me) if isfin(mv) else "—"])
-        out += [md_table(["quantity", "wedge (seeds)", "full cell", "difference / combined error",
-                          "full cell, main window ± block err"], rows), ""]
+        out += [md_table(["quantity", "wedge (seeds)", "full cell (2.5-rad windows)", "difference / combined error",
+                          "full cell, main window"], rows), ""]
     if faithful:
         out.append("2.5-rad windows: the wedge is %sfaithful within 2 combined σ for every quantity (%d of %d "
                    "comparisons within 2σ)." % ("" if all(faithful) else "not ", sum(faithful), len(faithful)))

@@ -239,12 +239,22 @@ def test_sibling_archives_and_no_markers(archive):
     rest.mkdir()
     for X in (0.5, 0.0):
         make_run(str(full), "real", X, 1, fields=False)
+    make_run(str(full), "real", 0.0, 2, fields=False)  # a second full-cell seed at X = 0 only
     for X in (0.0, 0.5, 1.0):
         make_run(str(rest), "real", X, 1, fields=False, evolution=False)
     (tmp / "docs" / "RESULTS.md").write_text("no markers here\n")
     assert pr.main([str(root), "--no-figures"]) == 0
     rep = (root / "report.md").read_text()
-    assert "**X = 0.5** (wedge: 2 seeds)" in rep and "faithful within 2 combined σ" in rep
+    assert "**X = 0.5** (wedge: 2 seeds; full cell: 1 seed)" in rep and "faithful within 2 combined σ" in rep
+    assert "**X = 0** (wedge: 2 seeds; full cell: 2 seeds)" in rep
+    # The full cell's seeds are pooled as an ensemble (pool_runs), without the
+    # wedge's realisation floor.
+    runs = pr.Archive.load(str(full), "full-cell").runs("real", 0.0)
+    assert [r.seed for r in runs] == [1, 2]
+    m, e, n = pr.full_cell_main(runs, "W")
+    w = [r.value("shear_band.W")[0] for r in runs]
+    assert n == 2 and abs(m - sum(w) / 2) < 1e-12 and e > 0
+    assert pr.f_mm(m, e) in rep  # the last column: the full cell's main window
     assert "closer to the paper's μ(X)" in rep
     assert (tmp / "docs" / "RESULTS.md").read_text() == "no markers here\n"
 
