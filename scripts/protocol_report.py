@@ -613,13 +613,14 @@ class Archive:
                                    "dir": "cases/" + n, "status": "finished", "same_as": None,
                                    "filling_height": res.get("filling_height")}))
         have = {(r.case, r.X) for r in runs}
+        # A reused point pools every seed of the model it reuses, as study
+        # --collect does (docs/study.md, "Identical models run once").
         for (case, X), src in REUSE.items():
             if (case, X) in have:
                 continue
-            for r in runs:
-                if r.case == src and r.X == X and r.seed == 1:
-                    e = dict(r.entry, case=case, name="%s_X%g_s1" % (case, X), same_as=r.name)
-                    runs.append(Run(self, e))
+            for r in [r for r in runs if r.case == src and r.X == X]:
+                e = dict(r.entry, case=case, name="%s_X%g_s%s" % (case, X, r.seed), same_as=r.name)
+                runs.append(Run(self, e))
         self.runs_all = runs
         xs = sorted({r.X for r in runs if r.X is not None})
         cases = [c for c in CASES if any(r.case == c for r in runs)]

@@ -311,6 +311,21 @@ int collect(const StudySpec& s, const std::vector<StudyCase>& cases, bool plot) 
     }
     it->members.push_back(i);
   }
+  // A point whose runs all reuse another model's (reuse_identical) is that
+  // model's point: it pools every run of it, e.g. all of real's seeds at
+  // X = 0 for E_soft_mu_real at X = 0, not only the seeds it lists itself.
+  for (Point& p : points) {
+    const bool reused = std::all_of(p.members.begin(), p.members.end(),
+                                    [&](std::size_t i) { return cases[i].same_as >= 0; });
+    if (!reused || p.members.empty()) continue;
+    const int target = cases[p.members.front()].same_as;
+    for (const Point& q : points)
+      if (std::any_of(q.members.begin(), q.members.end(), [&](std::size_t i) { return cases[i].index == target; }) &&
+          std::none_of(q.members.begin(), q.members.end(), [&](std::size_t i) { return cases[i].same_as >= 0; })) {
+        p.members = q.members;
+        break;
+      }
+  }
   csv::Table ecsv = table();
   ecsv.field("case");
   for (const auto& ax : s.sweeps) ecsv.field(ax.label);

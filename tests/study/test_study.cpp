@@ -462,6 +462,32 @@ TEST(StudyCollect, EnsemblePoolsSeedsAndTheArchiveReplacesGoneRuns) {
   EXPECT_NE(l.out.find("finished (archive)"), std::string::npos) << l.out;
 }
 
+TEST(StudyCollect, AReusedPointPoolsEverySeedOfItsModel) {
+  // E_soft_mu_real at X = 0 is real's model at X = 0 (all particles soft,
+  // SPEC §5): its one listed seed reuses real_X0_s1, and its ensemble is all
+  // three of real's seeds there, not that one run.
+  const std::string dir = fresh_dir("reused_point");
+  const std::string p = study_file(dir, "X = [0]\ncases = [\"real\", \"E_soft_mu_real\"]\nseeds = [1]\n"
+                                        "[seeds_by_case]\nreal = [1, 2, 3]\n");
+  const double W[] = {0.0080, 0.0084, 0.0091};
+  for (int k = 0; k < 3; ++k) {
+    const std::string c = dir + "/study/cases/real_X0_s" + std::to_string(k + 1);
+    fake_case(c, "real", 0, 0.13, 0.002);
+    json j = io::read_json(c + "/results.json");
+    j["shear_band"]["W"] = W[k];
+    write_text(c + "/results.json", j.dump(2));
+  }
+  ASSERT_EQ(run_cli("study " + p + " --collect --no-plot").code, 0);
+  const auto rows = csv_rows(dir + "/study/study_ensemble.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const auto& h = rows[0];
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r][col(h, "runs")], "3") << rows[r][col(h, "case")];
+    EXPECT_NEAR(std::stod(rows[r][col(h, "W")]), (0.0080 + 0.0084 + 0.0091) / 3, 1e-15);
+  }
+  EXPECT_EQ(rows[1][col(h, "W_err")], rows[2][col(h, "W_err")]);
+}
+
 // --------------------------------------------------------------- slow: real runs
 
 // Two samples of tiny.toml's soft-only cell (the friction-varying cases would
