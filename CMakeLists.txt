@@ -30,6 +30,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# MPI (docs/mpi.md): one cell over several ranks when found; without it the
+# parallel layer builds its one-rank version and everything runs as before.
+find_package(MPI COMPONENTS CXX)
 
 include_directories(${CMAKE_BINARY_DIR}/generated)
 
@@ -65,7 +68,15 @@ shz_layer(core DEPS OpenMP::OpenMP_CXX)
 shz_layer(contact DEPS shz_core)
 shz_layer(geometry DEPS shz_contact)
 shz_layer(engine DEPS shz_geometry)
-shz_layer(setup DEPS shz_engine)
+# The ranks' decomposition, halo and migration (src/parallel/), the only
+# layer that calls MPI; the engine reaches it through engine/rank_domain.hpp.
+if(MPI_CXX_FOUND)
+  shz_layer(parallel DEPS shz_engine MPI::MPI_CXX)
+  target_compile_definitions(shz_parallel PRIVATE SHZ_HAVE_MPI=1)
+else()
+  shz_layer(parallel DEPS shz_engine)
+endif()
+shz_layer(setup DEPS shz_parallel)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
 shz_layer(run DEPS shz_io)
@@ -104,7 +115,7 @@ include(GoogleTest)
 # translation unit, where GCC notes each wide vector argument's ABI.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/core/test_simd_pack.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # One test executable per layer so a layer's tests build on their own.
-foreach(layer core contact geometry engine setup analysis io run study cli)
+foreach(layer core contact geometry engine parallel setup analysis io run study cli)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${layer}/*.cpp)
   if(tsrcs)
     add_executable(test_${layer} ${tsrcs})
@@ -123,6 +134,17 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+# MPI runs of the tiny cell against one process (docs/mpi.md): the digest
+# on 1-4 ranks, resume across rank counts, SIGTERM to mpirun. Run one at a
+# time: each starts up to 4 ranks.
+if(MPI_CXX_FOUND)
+  foreach(case digests resume signal)
+    add_test(NAME parallel.mpi_${case}
+             COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
+                     --binary $<TARGET_FILE:shearzone> --mpirun ${MPIEXEC_EXECUTABLE} --case ${case})
+    set_tests_properties(parallel.mpi_${case} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
+endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up
 # archives; Debian's python3, where numpy, matplotlib and pytest are installed.
 add_test(NAME scripts.protocol_report

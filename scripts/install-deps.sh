@@ -5,7 +5,7 @@ set -euo pipefail
 PKGS=(build-essential cmake pkg-config
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      libhdf5-dev zlib1g-dev libgsl-dev libomp-dev
+      libhdf5-dev zlib1g-dev libgsl-dev libomp-dev libopenmpi-dev openmpi-bin
       clang libclang-rt-14-dev
       python3 python3-matplotlib python3-numpy
       python3-dev python3-h5py python3-pandas python3-pytest python3-setuptools pybind11-dev)

@@ -7,6 +7,7 @@
 #include "io/config_loader.hpp"
 #include "io/file_lock.hpp"
 #include "io/source_version.hpp"
+#include "parallel/communicator.hpp"
 #include "run/simulation.hpp"
 
 namespace shz::cli {
@@ -28,6 +29,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : run::kExitBadInput;
+  }
+  if (parallel::size() > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume")) {
+    std::cerr << "shearzone: error: only run and resume run on several MPI ranks (docs/mpi.md); this is rank "
+              << parallel::rank() << " of " << parallel::size() << "\n";
+    return run::kExitBadInput;
   }
   try {
     return reg.run();

@@ -26,7 +26,6 @@ struct CellGrid {
   }
   // Grid over the bounding box of both point sets.
   static CellGrid around(const std::vector<Vec3>& pts, const std::vector<Vec3>& extra, double cell_size) {
-    CellGrid g;
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (const auto* set : {&pts, &extra})
       for (const Vec3& p : *set) {
@@ -34,6 +33,12 @@ struct CellGrid {
         hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
       }
     if (pts.empty() && extra.empty()) lo = hi = Vec3{};
+    return over(lo, hi, cell_size);
+  }
+  // Grid over the box [lo, hi] (MPI ranks: the whole cell's box, reduced
+  // over the ranks, so that every rank bins alike).
+  static CellGrid over(const Vec3& lo, const Vec3& hi, double cell_size) {
+    CellGrid g;
     g.size = cell_size;
     // Cap the number of cells (a far-flung particle must not allocate the world);
     // a coarser grid is still correct, only slower.

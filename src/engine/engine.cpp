@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "engine/cell_grid.hpp"
 #include "engine/history_carry.hpp"
@@ -78,6 +79,111 @@ void Engine::ensure_forces() {
   return norm2(x - st_.x_ref[i]);
 }
 
+void Engine::run_steps(long n) {
+  if (!ranked()) {
+    for (long k = 0; k < n; ++k) advance(k + 1 == n, k + 1 < n);
+    return;
+  }
+  if (n <= 0) return;
+  domain_->scatter(st_, walls_.count());
+  own_.invalidate();
+  wall_touch_.assign(st_.p.size(), 0xFF);
+  // Every step whole (no drift fused into the particle loop): the ghosts'
+  // new x, v, w arrive between the drift and the forces.
+  for (long k = 0; k < n; ++k) advance_ranked(k + 1 == n);
+  domain_->gather(st_, walls_.count());
+  own_.invalidate();
+  wall_touch_.assign(st_.p.size(), 0xFF);
+}
+
+void Engine::advance_ranked(bool store) {
+  ensure_forces();
+  Particles& p = st_.p;
+  const double dt = cfg_.dt;
+  const double h = 0.5 * dt;
+  const long n = static_cast<long>(p.size());
+  const RotZ spin = RotZ::angle(st_.glued_omega * dt);
+  const double half_skin2 = 0.25 * cfg_.skin * cfg_.skin;
+  ensure_team();
+  StepClocks& clock = profile_.clock;
+  clock.start = omp_get_wtime();
+  // The ghosts drift too (on partial forces); their owners' values replace
+  // them before anything reads them.
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) open_step(i, dt, h, spin);
+  domain_->exchange_ghosts(p);
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, norm2(p.x[i] - st_.x_ref[i]));
+  max_d2 = domain_->max_all(max_d2);  // exact: every rank takes the one-process decision
+  clock.drifted = omp_get_wtime();
+  const ForceStep fs{dt, dt, h, store, false};
+  if (max_d2 > half_skin2 || st_.need_rebuild) {
+    clock.rebuild = omp_get_wtime();
+    rebuild();
+    clock.rebuilt = omp_get_wtime();
+    forces(fs);
+    profile_.step_done(omp_get_wtime(), true);
+  } else {
+    own_.halo.grow_tail(p);
+#pragma omp parallel
+    forces_body(fs);
+    profile_.step_done(omp_get_wtime(), false);
+    after_forces(false);
+    own_.halo.trim_tail(p);
+  }
+  ++st_.steps;
+  st_.time = static_cast<double>(st_.steps) * dt;
+}
+
+void Engine::rebuild_ranked() {
+  Particles& p = st_.p;
+  std::vector<std::int8_t> wrap;
+  wrap_into_wedge(p, wedge_, wrap);
+  // The touching pairs' springs by their ids: particles change ranks and
+  // indices here, ids do not (the one-process KeptHistories carries by index).
+  std::vector<KeptSpring> springs;
+  for (std::size_t q = 0; q < st_.pairs.size(); ++q) {
+    if (st_.pairs.history[q] == Vec3{}) continue;
+    const int a = st_.pairs.a[q];
+    springs.push_back({p.id[a], p.id[st_.pairs.b[q]], wedge_.rotation(wrap[a])(st_.pairs.history[q])});
+  }
+  double r_max = 0;
+  for (double R : p.radius) r_max = std::max(r_max, R);
+  const double cell = 2 * domain_->max_all(r_max) + cfg_.skin;
+  const bool resorted = st_.rebuilds % std::max(1, cfg_.sort_every) == 0;
+  domain_->redistribute(p, springs, resorted, cell);
+  WedgeImages images;
+  wedge_images(p.x, wedge_, cell, images);
+  const CellGrid grid = domain_->search_grid(p.x, images.x, cell);
+  PairList& pl = st_.pairs;
+  search_pairs(p, images, cell, cfg_.skin, kernels_.filter, pl, &grid);
+  // Only the pairs touching an owned particle: in the one-process list's order.
+  std::size_t m = 0;
+  for (std::size_t q = 0; q < pl.a.size(); ++q) {
+    if (!domain_->owned(static_cast<std::size_t>(pl.a[q])) && !domain_->owned(static_cast<std::size_t>(pl.b[q])))
+      continue;
+    pl.a[m] = pl.a[q];
+    pl.b[m] = pl.b[q];
+    pl.image[m] = pl.image[q];
+    ++m;
+  }
+  pl.a.resize(m);
+  pl.b.resize(m);
+  pl.image.resize(m);
+  std::unordered_map<std::uint64_t, Vec3> by_ids;
+  by_ids.reserve(springs.size());
+  auto key = [](std::int64_t ia, std::int64_t ib) {
+    return (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(ib);
+  };
+  for (const KeptSpring& k : springs) by_ids[key(k.id_a, k.id_b)] = k.h;
+  pl.history.assign(m, Vec3{});
+  for (std::size_t q = 0; q < m; ++q) {
+    const auto it = by_ids.find(key(p.id[pl.a[q]], p.id[pl.b[q]]));
+    if (it != by_ids.end()) pl.history[q] = it->second;
+  }
+}
+
 void Engine::advance(bool store, bool drift_next) {
   ensure_forces();
   Particles& p = st_.p;
@@ -140,8 +246,27 @@ void Engine::advance(bool store, bool drift_next) {
 
 void Engine::rebuild() {
   Particles& p = st_.p;
-  const std::size_t n = p.size();
   own_.invalidate();  // the particles move to new indices, some turn with the wedge
+  if (ranked()) {
+    rebuild_ranked();
+  } else {
+    rebuild_one();
+  }
+  const std::size_t n = p.size();
+  st_.pairs.resize_results();
+  st_.x_ref = p.x;
+  st_.disk_torque.assign(n, 0.0);
+  for (int wi = 0; wi < kMaxWalls; ++wi) {
+    if (wi < walls_.count()) st_.wall_force[wi].assign(n, Vec3{});
+    else st_.wall_force[wi].clear();
+  }
+  wall_touch_.assign(n, 0xFF);  // indices changed: every wall entry may be nonzero
+  ++st_.rebuilds;
+  st_.need_rebuild = false;
+}
+
+void Engine::rebuild_one() {
+  Particles& p = st_.p;
   std::vector<std::int8_t> wrap;
   wrap_into_wedge(p, wedge_, wrap);
   KeptHistories kept;
@@ -161,16 +286,6 @@ void Engine::rebuild() {
   wedge_images(p.x, wedge_, cell, images);
   search_pairs(p, images, cell, cfg_.skin, kernels_.filter, st_.pairs);
   kept.carry_to(st_.pairs, resorted ? &order : nullptr, wrap);
-  st_.pairs.resize_results();
-  st_.x_ref = p.x;
-  st_.disk_torque.assign(n, 0.0);
-  for (int wi = 0; wi < kMaxWalls; ++wi) {
-    if (wi < walls_.count()) st_.wall_force[wi].assign(n, Vec3{});
-    else st_.wall_force[wi].clear();
-  }
-  wall_touch_.assign(n, 0xFF);  // indices changed: every wall entry may be nonzero
-  ++st_.rebuilds;
-  st_.need_rebuild = false;
 }
 
 void Engine::forces(const ForceStep& fs) {

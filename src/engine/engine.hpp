@@ -10,6 +10,7 @@
 // halo (thread_ownership, halo), the integrator (verlet), the state and its
 // checkpoints (engine_state), diagnostics and the profile.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
 #include "engine/profile.hpp"
+#include "engine/rank_domain.hpp"
 #include "engine/thread_ownership.hpp"
 #include "engine/wall_kernel.hpp"
 #include "geometry/walls.hpp"
@@ -54,10 +56,14 @@ class Engine {
   // reads them (PairKernelArgs::store_results), and do the next step's first
   // half kick and drift in their particle loop (engine/verlet.hpp), so
   // between them x and v are not at a whole step. Neither changes a bit.
-  void step() { advance(true, false); }
-  void run(long n) {
-    for (long k = 0; k < n; ++k) advance(k + 1 == n, k + 1 < n);
-  }
+  void step() { run_steps(1); }
+  void run(long n) { run_steps(n); }
+
+  // The cell split over MPI ranks (engine/rank_domain.hpp; null or one rank:
+  // this process alone). Between runs the engine holds the whole cell on
+  // every rank; run(n) scatters it over the ranks and gathers it back.
+  void set_rank_domain(std::shared_ptr<RankDomain> d) { domain_ = std::move(d); }
+  bool ranked() const { return domain_ && domain_->ranks() > 1; }
 
   // Driver controls.
   WallSet& walls() { return walls_; }
@@ -121,8 +127,14 @@ class Engine {
     double drift_max_d2 = 0;  // with drift_next: the largest squared displacement since the last rebuild
   };
 
+  void run_steps(long n);
   void advance(bool store_pair_results, bool drift_next);
+  // One step on this rank's owned particles and ghosts (ranked()): drift,
+  // ghosts from their owners, the rebuild decided over all ranks, forces.
+  void advance_ranked(bool store_pair_results);
   void rebuild();
+  void rebuild_one();     // the list's build on this process's particles
+  void rebuild_ranked();  // rebuild()'s steps with the ranks' redistribution between them
   void ensure_forces();
   void ensure_team();  // scratch and ownership for the next team (serial, before its parallel region)
   // forces opens a parallel region; forces_body is its content, for every
@@ -159,6 +171,7 @@ class Engine {
   // The last particle loop opened the next step already (drift_next): the
   // next advance() starts at its forces.
   bool drifted_ = false;
+  std::shared_ptr<RankDomain> domain_;
 };
 
 // Calls f(i, j, force_on_i, a_point, b_point) for every touching pair (j = index

@@ -58,18 +58,29 @@ inline bool sorts_in_slabs(std::size_t n, const CellGrid& g) {
 // in slabs, the cells in g's linear order with its axes ranked by length
 // (CellGrid::axes_by_length).
 // Deterministic: ties (one cell) keep their current relative order.
+// The sort key of the point p on grid g, for a sort of n points in all
+// (MPI ranks compute it for their own particles on the whole cell's grid
+// and n, and rank 0 sorts the whole cell's keys: parallel/sector_domain.cpp).
+class LocalityCode {
+ public:
+  LocalityCode(std::size_t n, const CellGrid& g) : g_(g), slabs_(sorts_in_slabs(n, g)), in_slabs_(g) {
+    in_slabs_.axes = g.axes_by_length();
+  }
+  std::uint64_t operator()(const Vec3& p) const {
+    const int x = g_.cx(p.x), y = g_.cy(p.y), z = g_.cz(p.z);
+    return slabs_ ? static_cast<std::uint64_t>(in_slabs_.linear({x, y, z})) : morton_code(x, y, z);
+  }
+
+ private:
+  CellGrid g_;
+  bool slabs_;
+  CellGrid in_slabs_;
+};
+
 inline void locality_order(const std::vector<Vec3>& pts, const CellGrid& g, std::vector<std::int32_t>& order) {
   std::vector<std::pair<std::uint64_t, std::int32_t>> key(pts.size());
-  const bool slabs = sorts_in_slabs(pts.size(), g);
-  CellGrid in_slabs = g;
-  in_slabs.axes = g.axes_by_length();
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const Vec3& p = pts[i];
-    const int x = g.cx(p.x), y = g.cy(p.y), z = g.cz(p.z);
-    const std::uint64_t code =
-        slabs ? static_cast<std::uint64_t>(in_slabs.linear({x, y, z})) : morton_code(x, y, z);
-    key[i] = {code, static_cast<std::int32_t>(i)};
-  }
+  const LocalityCode code(pts.size(), g);
+  for (std::size_t i = 0; i < pts.size(); ++i) key[i] = {code(pts[i]), static_cast<std::int32_t>(i)};
   std::sort(key.begin(), key.end());
   order.resize(pts.size());
   for (std::size_t k = 0; k < key.size(); ++k) order[k] = key[k].second;

@@ -65,12 +65,12 @@ void wedge_images(const std::vector<Vec3>& x, const Wedge& wedge, double cut, We
 }
 
 void search_pairs(const Particles& p, const WedgeImages& images, double cell, double skin, CandidateFilterFn filter,
-                  PairList& list) {
+                  PairList& list, const CellGrid* grid) {
   const std::size_t n = p.size();
   // The cells in slabs, as the particles are sorted (engine/locality_order.hpp):
   // the binned items then lie in memory about as the particles do, and each
   // particle's stencil reads runs of them near the previous particle's.
-  CellGrid g = CellGrid::around(p.x, images.x, cell);
+  CellGrid g = grid ? *grid : CellGrid::around(p.x, images.x, cell);
   g.axes = g.axes_by_length();
   std::vector<std::int32_t> start, items, cells, fill;
   g.bin(p.x, images.x, start, items, cells, fill);

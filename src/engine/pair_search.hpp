@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/candidate_filter.hpp"
+#include "engine/cell_grid.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/particles.hpp"
 #include "geometry/wedge.hpp"
@@ -32,7 +33,10 @@ void wedge_images(const std::vector<Vec3>& x, const Wedge& wedge, double cut, We
 // left alone): per particle in index order, as PairList::generator says, a
 // the smaller id. `cell` is the grid's cell size, at least 2 R_max + skin;
 // `filter` the candidate test (engine/candidate_filter.hpp).
+// `grid`: the grid to bin on (null: around the particles and images); MPI
+// ranks pass the whole cell's, so that a rank's stencils visit the cells
+// in the one-process order (engine/rank_domain.hpp).
 void search_pairs(const Particles& p, const WedgeImages& images, double cell, double skin, CandidateFilterFn filter,
-                  PairList& list);
+                  PairList& list, const CellGrid* grid = nullptr);
 
 }  // namespace shz

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "io/bundle_h5.hpp"
@@ -17,6 +18,8 @@
 #include "io/run_directory.hpp"
 #include "io/signal_guard.hpp"
 #include "io/source_version.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/sector_domain.hpp"
 #include "run/bed_preparation.hpp"
 #include "run/calibration.hpp"
 #include "run/checkpoints.hpp"
@@ -78,13 +81,14 @@ struct DriverState {
 class Driver {
  public:
   Driver(Model model, io::RunDirectory dir, const RunRequest& req)
-      : m_(std::move(model)), dir_(std::move(dir)), req_(req), out_(m_, dir_) {}
+      : m_(std::move(model)), dir_(std::move(dir)), req_(req), out_(m_, dir_), writer_(parallel::is_root()) {}
 
   void start_fresh() {
     double column_height = 0;
     engine_ = std::make_unique<Engine>(start_settling(m_, &column_height));
+    attach_ranks();
     st_.config_hash = state_hash(m_.config, SavedState::Checkpoint);
-    out_.start(false, 0.0);
+    if (writer_) out_.start(false, 0.0);
     std::ostringstream os;
     os << "inserted " << m_.counts.A << " A + " << m_.counts.B << " B particles in a column of "
        << column_height * 1e3 << " mm; dt = " << m_.dt << " s";
@@ -104,17 +108,18 @@ class Driver {
         Engine e = make_engine(m_);
         e.restore(b);
         engine_ = std::make_unique<Engine>(std::move(e));
+        attach_ranks();
         st_ = s;
         // A finished run resumed with a larger run.lambda_end shears on.
         if (st_.phase == kDone && engine_->steps() - st_.shear_start_step < m_.shear_steps()) st_.phase = kShear;
-        out_.restore(b);
+        if (writer_) out_.restore(b);
         log("resuming from " + it->string() + " at step " + std::to_string(engine_->steps()));
         const auto src = b.attrs.find("source_version");
         const std::string by = src == b.attrs.end() ? io::kUnrecordedSource : src->second;
         if (by != io::source_version())
           warn("checkpoint " + it->string() + " was written by " + io::source_phrase(by) + "; this build is source " +
                io::source_version() + ": the resumed run is bit-identical to an uninterrupted one only under the same code");
-        out_.start(true, engine_->time());
+        if (writer_) out_.start(true, engine_->time());
         return true;
       } catch (const std::exception& ex) {
         warn("checkpoint " + it->string() + " is unusable (" + ex.what() + "); trying the previous one");
@@ -140,6 +145,7 @@ class Driver {
     std::unique_ptr<io::Progress> progress;
     auto make_progress = [&]() {
       const bool tty = !req_.quiet && isatty(fileno(stderr));
+      if (!writer_) return;  // rank 0 alone reports
       auto sink = [this](const std::string& s) { dir_.log(s); };
       if (st_.phase == kSettle)
         progress = std::make_unique<io::Progress>("settle", m_.config.prepare.settle_max_time, tty, sink);
@@ -147,7 +153,7 @@ class Driver {
         progress = std::make_unique<io::Progress>("shear", m_.config.run.lambda_end, tty, sink);
     };
     make_progress();
-    if (engine_->steps() == 0) out_.timeseries_row(*engine_, 0.0);
+    if (engine_->steps() == 0 && writer_) out_.timeseries_row(*engine_, 0.0);
 
     while (st_.phase != kDone) {
       const long phase_start = st_.phase == kSettle ? 0 : st_.shear_start_step;
@@ -161,8 +167,9 @@ class Driver {
         until(n_ts);
         until(n_snap);
         chunk = std::min(chunk, m_.shear_steps() - ps);
-        chunk = std::min(chunk, out_.steps_to_next_sample(ps));
+        if (writer_) chunk = std::min(chunk, out_.steps_to_next_sample(ps));
       }
+      chunk = parallel::root_value(chunk);  // the samples' schedule lives on rank 0
       const double t0 = io::wall_seconds_now();
       if (chunk > 0) engine_->run(chunk);
       const double t1 = io::wall_seconds_now();
@@ -170,22 +177,22 @@ class Driver {
       const long now = engine_->steps() - phase_start;
 
       if (st_.phase == kSettle) {
-        if (n_settle_snap > 0 && now % n_settle_snap == 0) out_.snapshot(*engine_, 0.0);
+        if (n_settle_snap > 0 && now % n_settle_snap == 0 && writer_) out_.snapshot(*engine_, 0.0);
         if (now % n_check == 0) {
           if (!healthy()) return kExitFailure;
-          out_.timeseries_row(*engine_, 0.0);
+          if (writer_) out_.timeseries_row(*engine_, 0.0);
           const SettleCheck check = check_settling(*engine_, m_, m_.config.prepare.settle_energy);
           const double t = engine_->time();
           std::ostringstream ex;
           ex.precision(2);
           ex << "KE/(m g d) " << std::scientific << check.measure;
-          progress->update(t, ex.str());
+          if (progress) progress->update(t, ex.str());
           if (check.settled) {
-            progress->finish();
+            if (progress) progress->finish();
             finish_settling(t);
             make_progress();
           } else if (check.timed_out) {
-            progress->finish();
+            if (progress) progress->finish();
             std::ostringstream os;
             os << "settling did not reach prepare.settle_energy = " << m_.config.prepare.settle_energy
                << " within prepare.settle_max_time = " << m_.config.prepare.settle_max_time
@@ -195,32 +202,37 @@ class Driver {
         }
       } else {
         const double lambda = lambda_at(now);
-        out_.maybe_sample(*engine_, now, lambda);
+        if (writer_) out_.maybe_sample(*engine_, now, lambda);
         if (now % n_ts == 0) {
           if (!healthy()) return kExitFailure;
-          out_.timeseries_row(*engine_, lambda);
-          progress->update(lambda);
+          if (writer_) out_.timeseries_row(*engine_, lambda);
+          if (progress) progress->update(lambda);
         }
-        if (n_snap > 0 && now % n_snap == 0) out_.snapshot(*engine_, lambda);
+        if (n_snap > 0 && now % n_snap == 0 && writer_) out_.snapshot(*engine_, lambda);
         if (now >= m_.shear_steps()) {
-          progress->finish();
+          if (progress) progress->finish();
           st_.phase = kDone;
           checkpoint("end of shearing");
           finish_run();
           return kExitOk;
         }
       }
-      if (io::SignalGuard::count() > 0) {
+      // Every rank stops at the same step: a signal to any (mpirun forwards
+      // it to all) stops them all.
+      if (parallel::any_rank(io::SignalGuard::count() > 0)) {
         if (progress) progress->finish("interrupted");
         checkpoint("interrupted");
-        dir_.record_status("interrupted", "interrupted by a signal at step " + std::to_string(engine_->steps()) +
-                                              "; resume with: shearzone resume " + dir_.dir());
-        std::cerr << "shearzone: interrupted at step " << engine_->steps() << "; checkpoint written. Resume with: "
-                  << "shearzone resume " << dir_.dir() << "\n";
+        if (writer_) {
+          dir_.record_status("interrupted", "interrupted by a signal at step " + std::to_string(engine_->steps()) +
+                                                "; resume with: shearzone resume " + dir_.dir());
+          std::cerr << "shearzone: interrupted at step " << engine_->steps() << "; checkpoint written. Resume with: "
+                    << "shearzone resume " << dir_.dir() << "\n";
+        }
         log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
         return kExitInterrupted;
       }
-      if (io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s) checkpoint("interval");
+      if (parallel::root_says(io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s))
+        checkpoint("interval");
     }
     finish_run();
     return kExitOk;
@@ -228,14 +240,23 @@ class Driver {
 
  private:
   double lambda_at(long shear_step) const { return std::abs(m_.omega) * m_.dt * static_cast<double>(shear_step); }
-  void log(const std::string& s) { dir_.log(s); }
+  // With several ranks, every rank runs the driver on the whole cell
+  // (engine/rank_domain.hpp) and takes the same decisions; rank 0 alone
+  // writes and prints (docs/mpi.md).
+  void attach_ranks() {
+    if (parallel::size() > 1) engine_->set_rank_domain(std::make_shared<parallel::SectorDomain>(engine_->wedge()));
+  }
+  void log(const std::string& s) {
+    if (writer_) dir_.log(s);
+  }
   void warn(const std::string& s) {
+    if (!writer_) return;
     std::cerr << "shearzone: warning: " << s << "\n";
     dir_.log("warning: " + s);
   }
   int fail(const std::string& s) {
-    std::cerr << "shearzone: error: " << s << "\n";
-    dir_.try_log("error: " + s);
+    if (writer_) std::cerr << "shearzone: error: " << s << "\n";
+    if (writer_) dir_.try_log("error: " + s);
     last_error_ = s;
     return kExitFailure;
   }
@@ -246,7 +267,7 @@ class Driver {
     const HealthReport h = engine_->health(m_.config.run.max_overlap, escape_r, escape_z);
     if (h.ok) return true;
     const std::string path = dir_.path("checkpoints/diagnostic.h5");
-    try {
+    if (writer_) try {
       dir_.ensure_subdir("checkpoints");
       io::write_bundle_h5(path, bundle());
     } catch (const std::exception& e) {
@@ -264,16 +285,16 @@ class Driver {
     st_.glued_still = g.glued_still;
     st_.phase = kShear;
     st_.shear_start_step = engine_->steps();
-    out_.begin_shear(st_.filling_height);
+    if (writer_) out_.begin_shear(st_.filling_height);
     std::ostringstream os;
     os << "settled after " << t << " s; filling height H = " << st_.filling_height * 1e3 << " mm; glued "
        << g.glued_rotating << " rotating + " << g.glued_still << " still floor particles";
     log(os.str());
-    if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
+    if (!req_.quiet && writer_) std::cerr << "shearzone: " << os.str() << "\n";
     nlohmann::json prep = prep_results();
     prep["status"] = "running";  // results.json appears here (docs/running.md, "Status")
     prep["status_message"] = "";
-    out_.merge_results(prep);
+    if (writer_) out_.merge_results(prep);
     checkpoint("end of preparation");
   }
 
@@ -287,6 +308,8 @@ class Driver {
 
   void checkpoint(const std::string& why) {
     ++st_.checkpoint_seq;
+    last_checkpoint_ = io::wall_seconds_now();
+    if (!writer_) return;  // rank 0 writes the whole cell's state, in the one-process format
     const std::string name = checkpoint_name(engine_->steps());
     dir_.ensure_subdir("checkpoints");
     io::write_bundle_h5(dir_.path(name), bundle());
@@ -329,12 +352,12 @@ class Driver {
     j["source_version"] = io::source_version();  // of the build that finished the run (log.txt: every session's)
     j["status"] = "finished";
     j["status_message"] = "";
-    out_.finish(*engine_, lambda_at(shear_steps), j);
+    if (writer_) out_.finish(*engine_, lambda_at(shear_steps), j);
     std::ostringstream os;
     os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "
        << j["particle_steps_per_second"].get<double>() << " particle-steps/s on " << threads_ << " threads";
     log(os.str());
-    if (!req_.quiet) std::cerr << "shearzone: " << os.str() << "\n";
+    if (!req_.quiet && writer_) std::cerr << "shearzone: " << os.str() << "\n";
   }
 
  public:
@@ -348,6 +371,7 @@ class Driver {
   RunRequest req_;
   RunOutputs out_;
   std::unique_ptr<Engine> engine_;
+  bool writer_ = true;  // rank 0 (or the only process)
   DriverState st_;
   int threads_ = 1;
   double session_start_ = 0, last_checkpoint_ = 0, wall_before_ = 0;
@@ -386,8 +410,9 @@ int recording_failure(const io::RunDirectory& dir, Body&& body) {
 namespace {
 // A fresh run's session, once its directory is taken.
 int fresh_session(Model m, const io::RunDirectory& dir, const SimConfig& config, const RunRequest& req, std::string& why) {
-  dir.log(std::string("shearzone run (source ") + io::source_version() + "); config from " + config.source);
-  {
+  const bool root = parallel::is_root();
+  if (root) dir.log(std::string("shearzone run (source ") + io::source_version() + "); config from " + config.source);
+  if (root) {
     // The cost up front, from a short timing run on this machine (shearzone info has the details).
     if (req.threads > 0) omp_set_num_threads(req.threads);
     const Calibration cal = calibrate(m, 1500, 100);
@@ -400,7 +425,7 @@ int fresh_session(Model m, const io::RunDirectory& dir, const SimConfig& config,
     dir.log(os.str());
     if (!req.quiet) std::cerr << "shearzone: " << os.str() << "\n";
   }
-  write_resolved_config(dir, config);
+  if (root) write_resolved_config(dir, config);
   Driver d(std::move(m), dir, req);
   d.start_fresh();
   const int rc = d.loop();
@@ -409,9 +434,36 @@ int fresh_session(Model m, const io::RunDirectory& dir, const SimConfig& config,
 }
 }  // namespace
 
+// With several ranks, rank 0 takes (and locks) the run directory; the
+// others only read it (a resume's checkpoint) once rank 0 has it.
+template <class Take>
+io::RunDirectory take_directory(const std::string& path, Take&& take) {
+  if (parallel::size() == 1) return take();
+  std::optional<io::RunDirectory> dir;
+  std::string why;
+  if (parallel::is_root()) {
+    try {
+      dir.emplace(take());
+    } catch (...) {
+      parallel::root_says(false);
+      throw;
+    }
+  }
+  if (!parallel::root_says(true))
+    throw std::runtime_error("rank 0 could not take the run directory '" + path + "' (its error above)");
+  if (!dir) dir.emplace(io::RunDirectory::open(path));
+  return std::move(*dir);
+}
+
 int run_simulation(const SimConfig& config, const RunRequest& req) {
   Model m = build_model(config);  // throws before anything is written
-  io::RunDirectory dir = io::RunDirectory::create(req.out_dir, req.force);
+  io::RunDirectory dir =
+      take_directory(req.out_dir, [&]() { return io::RunDirectory::create(req.out_dir, req.force); });
+  if (!parallel::is_root())
+    return [&]() {
+      std::string why;
+      return fresh_session(std::move(m), dir, config, req, why);
+    }();
   return recording_failure(dir, [&](std::string& why) { return fresh_session(std::move(m), dir, config, req, why); });
 }
 
@@ -419,7 +471,7 @@ int resume_simulation(const std::string& path, const std::vector<std::string>& o
   io::RunDirectory dir = io::RunDirectory::open(path);
   const std::string cfg_path = dir.path("config.toml");
   if (!fs::exists(cfg_path)) throw std::runtime_error("'" + path + "' holds no config.toml: not a shearzone run");
-  dir = io::RunDirectory::open_for_writing(path, "shearzone resume");
+  dir = take_directory(path, [&]() { return io::RunDirectory::open_for_writing(path, "shearzone resume"); });
   const SimConfig stored = io::load_config_file(cfg_path);
   const SimConfig wanted = io::load_config_file(cfg_path, overrides);
   for (const std::string& k : io::config_differences(stored, wanted)) {
@@ -432,6 +484,7 @@ int resume_simulation(const std::string& path, const std::vector<std::string>& o
   Driver d(std::move(m), dir, req);
   if (!d.start_from_checkpoint()) throw std::runtime_error("no usable checkpoint in '" + path + "/checkpoints'");
   d.set_wall_before();
+  if (!parallel::is_root()) return d.loop();
   return recording_failure(dir, [&](std::string& why) {
     if (!overrides.empty()) write_resolved_config(dir, wanted);
     dir.log(std::string("shearzone resume (source ") + io::source_version() + ")");

@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""End-to-end MPI runs of the tiny test cell (tests/cli/tiny.toml, its wedge
+widened to 120 degrees so that 4 ranks fit), compared
+with one process (docs/mpi.md). The expected digest is not a constant: it is
+the final_state_digest of the same config run by one plain process (no
+mpirun), which every rank count and thread count must reproduce bit for bit.
+
+  mpi_runs.py --binary build/shearzone --mpirun mpirun --case digests
+      1 process; mpirun -np 1, 2, 3, 4 with 1 thread; -np 2 with 2 threads
+  mpi_runs.py ... --case resume
+      3 ranks to lambda 0.2, resumed to 0.4 on 2 ranks, and a copy on 1
+      process: both equal the uninterrupted 1-process run
+  mpi_runs.py ... --case signal
+      SIGTERM to mpirun (3 ranks) mid-shear: exit 130, a checkpoint; resumed
+      on 2 ranks it ends as the uninterrupted run
+
+Exit status 0: passed; otherwise the failing check (the work dir is kept).
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TINY = os.path.join(HERE, "..", "cli", "tiny.toml")
+LAMBDA = 0.3
+
+
+def fail(msg):
+    raise SystemExit("mpi_runs: FAILED: " + msg)
+
+
+def env():
+    e = dict(os.environ)
+    # mpirun refuses root without these; harmless for a normal user.
+    e["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
+    e["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    e["OMPI_MCA_rmaps_base_oversubscribe"] = "1"
+    return e
+
+
+def mpi(args, ranks):
+    return [args.mpirun, "--oversubscribe", "--bind-to", "none", "-np", str(ranks)]
+
+
+def run(cmd, timeout=300):
+    t0 = time.time()
+    r = subprocess.run(cmd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout, text=True)
+    print("%6.1f s  rc %d  %s" % (time.time() - t0, r.returncode, " ".join(cmd)), flush=True)
+    if r.returncode != 0:
+        print(r.stdout[-3000:])
+    return r
+
+
+def digest(d):
+    with open(os.path.join(d, "results.json")) as f:
+        return json.load(f)["final_state_digest"]
+
+
+def sets(lam):
+    # The 90-degree tiny cell fits 3 ranks (docs/mpi.md, "Limits"); 120 degrees fit 4.
+    return ["--set", "run.lambda_end=%g" % lam, "--set", "cell.wedge_angle=120", "--quiet"]
+
+
+def shear(args, work, name, ranks=0, threads=1, lam=LAMBDA):
+    d = os.path.join(work, name)
+    cmd = ([] if ranks == 0 else mpi(args, ranks)) + [args.binary, "run", TINY, "--out", d, "--threads", str(threads)]
+    r = run(cmd + sets(lam))
+    if r.returncode != 0:
+        fail("%s exited %d" % (name, r.returncode))
+    return d
+
+
+def resume(args, d, ranks, lam=LAMBDA):
+    cmd = ([] if ranks == 0 else mpi(args, ranks)) + [args.binary, "resume", d, "--threads", "1"]
+    r = run(cmd + ["--set", "run.lambda_end=%g" % lam, "--quiet"])
+    if r.returncode != 0:
+        fail("resume of %s on %d ranks exited %d" % (d, ranks, r.returncode))
+
+
+def case_digests(args, work):
+    want = digest(shear(args, work, "one"))
+    print("one process: %s" % want)
+    for ranks, threads in [(1, 1), (2, 1), (3, 1), (4, 1), (2, 2)]:
+        got = digest(shear(args, work, "r%d_t%d" % (ranks, threads), ranks, threads))
+        print("%d ranks x %d threads: %s" % (ranks, threads, got))
+        if got != want:
+            fail("%d ranks x %d threads end at digest %s, one process at %s" % (ranks, threads, got, want))
+
+
+def case_resume(args, work):
+    want = digest(shear(args, work, "one"))
+    d3 = shear(args, work, "r3", 3, lam=LAMBDA / 2)
+    d1 = os.path.join(work, "r3_then_1")
+    shutil.copytree(d3, d1)
+    resume(args, d3, 2)
+    resume(args, d1, 0)
+    for d in (d3, d1):
+        got = digest(d)
+        print("%s: %s" % (os.path.basename(d), got))
+        if got != want:
+            fail("%s ends at %s, the uninterrupted run at %s" % (d, got, want))
+
+
+def case_signal(args, work):
+    lam = 1.0
+    want = digest(shear(args, work, "one", lam=lam))
+    d = os.path.join(work, "r3")
+    cmd = mpi(args, 3) + [args.binary, "run", TINY, "--out", d, "--threads", "1"] + sets(lam)
+    p = subprocess.Popen(cmd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # Into the shear phase: results.json appears at the end of the preparation.
+    t0 = time.time()
+    while not os.path.exists(os.path.join(d, "results.json")):
+        if p.poll() is not None or time.time() - t0 > 200:
+            fail("the 3-rank run ended or stalled before shearing: " + (p.communicate()[0] or "")[-2000:])
+        time.sleep(0.2)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGTERM)
+    out = p.communicate(timeout=120)[0]
+    print("SIGTERM: rc %d" % p.returncode)
+    ck = [f for f in os.listdir(os.path.join(d, "checkpoints")) if f.endswith(".h5")]
+    if p.returncode != 130 or "checkpoint written" not in out:
+        fail("SIGTERM to mpirun: exit %d (want 130), output:\n%s" % (p.returncode, out[-2000:]))
+    print("checkpoints: %s" % sorted(ck))
+    resume(args, d, 2, lam)
+    got = digest(d)
+    if got != want:
+        fail("interrupted on 3 ranks, resumed on 2: %s, uninterrupted %s" % (got, want))
+    print("resumed: %s" % got)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--binary", required=True)
+    ap.add_argument("--mpirun", default="mpirun")
+    ap.add_argument("--case", choices=["digests", "resume", "signal"], required=True)
+    ap.add_argument("--work", default=None)
+    args = ap.parse_args()
+    work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
+    os.makedirs(work, exist_ok=True)
+    {"digests": case_digests, "resume": case_resume, "signal": case_signal}[args.case](args, work)
+    if args.work is None:
+        shutil.rmtree(work, ignore_errors=True)
+    print("mpi_runs %s: passed" % args.case)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,160 @@
+// The ranks' building blocks without messages: the sectors' owners and
+// ghost ranks, and the ghost rule's correctness against the one-process
+// pair list (the heart of the MPI runs' bit-identity, docs/mpi.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <tuple>
+
+#include "../engine/engine_fixtures.hpp"
+#include "engine/candidate_filter.hpp"
+#include "engine/pair_search.hpp"
+#include "parallel/sector_domain.hpp"
+#include "parallel/sectors.hpp"
+
+namespace shz {
+namespace {
+
+using parallel::Sectors;
+
+Wedge wedge_of(double deg) {
+  Wedge w;
+  w.angle = deg * kPi / 180;
+  return w;
+}
+
+TEST(Sectors, OwnersSplitTheWedgeIntoEqualAngles) {
+  const Sectors s = Sectors::of(wedge_of(90), 3);  // 30 degrees each
+  auto at = [](double deg) { return Vec3{std::cos(deg * kPi / 180), std::sin(deg * kPi / 180), 0.0}; };
+  EXPECT_EQ(s.owner(at(1)), 0);
+  EXPECT_EQ(s.owner(at(29)), 0);
+  EXPECT_EQ(s.owner(at(31)), 1);
+  EXPECT_EQ(s.owner(at(61)), 2);
+  EXPECT_EQ(s.owner(at(89.9)), 2);
+  // Past a face (between two rebuilds): the other side's sector, as its wrap will put it.
+  EXPECT_EQ(s.owner(at(-0.5)), 2);
+  EXPECT_EQ(s.owner(at(90.5)), 0);
+}
+
+TEST(Sectors, GhostRanksAreTheSectorsWithinReachAcrossFacesToo) {
+  const Sectors s = Sectors::of(wedge_of(90), 3);
+  std::vector<int> near;
+  // r = 10 mm, 1 degree past the 30-degree cut: 0.17 mm from sector 0.
+  const double r = 0.010;
+  auto at = [&](double deg) { return Vec3{r * std::cos(deg * kPi / 180), r * std::sin(deg * kPi / 180), 0.0}; };
+  s.near(at(31), 0.0005, 1, near);
+  EXPECT_EQ(near, std::vector<int>{0});
+  s.near(at(45), 0.0005, 1, near);  // 15 degrees (2.6 mm) from either cut
+  EXPECT_TRUE(near.empty());
+  s.near(at(0.5), 0.0005, 0, near);  // across the periodic face: the last sector
+  EXPECT_EQ(near, std::vector<int>{2});
+  s.near(at(0.5), 0.02, 0, near);  // reach past the axis: every other rank
+  EXPECT_EQ(near, (std::vector<int>{1, 2}));
+}
+
+TEST(Sectors, ThinSectorsAreRefusedWithTheLargestRankCountThatFits) {
+  // 90 degrees at a mean radius of 10 mm is 15.7 mm of arc; 3 diameters of 2 mm = 6 mm.
+  EXPECT_NO_THROW(Sectors::of(wedge_of(90), 2).check(0.010, 0.002));
+  try {
+    Sectors::of(wedge_of(90), 3).check(0.010, 0.002);  // 5.2 mm < 6 mm
+    FAIL() << "3 ranks accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("use at most 2 ranks"), std::string::npos) << e.what();
+  }
+}
+
+// Rank `rank` of `ranks` builds its list as an MPI rank does
+// (SectorDomain::redistribute's ghost rule, the pair search on the whole
+// cell's grid, the pairs touching an owned particle); the list, in global
+// indices, must be the one-process list's pairs touching its owned
+// particles, in the one-process order.
+void expect_rank_lists_match(const Particles& whole, const Wedge& wedge, int ranks) {
+  const double skin = 3e-4;
+  double r_max = 0;
+  for (double R : whole.radius) r_max = std::max(r_max, R);
+  const double cell = 2 * r_max + skin;
+  const CandidateFilterFn filter = candidate_filter_function(resolve_pair_kernel(PairKernel::Auto));
+  WedgeImages all_images;
+  wedge_images(whole.x, wedge, cell, all_images);
+  PairList one;
+  search_pairs(whole, all_images, cell, skin, filter, one);
+  const CellGrid grid = CellGrid::around(whole.x, all_images.x, cell);
+  const Sectors s = Sectors::of(wedge, ranks);
+  std::size_t covered = 0;
+  for (int r = 0; r < ranks; ++r) {
+    std::vector<std::int32_t> local;  // global indices, ascending
+    std::vector<int> near;
+    for (std::size_t i = 0; i < whole.size(); ++i) {
+      const int o = s.owner(whole.x[i]);
+      s.near(whole.x[i], cell * 1.001 + 1e-12, o, near);
+      if (o == r || std::find(near.begin(), near.end(), r) != near.end()) local.push_back(static_cast<std::int32_t>(i));
+    }
+    Particles p;
+    for (std::int32_t i : local) {
+      const auto k = static_cast<std::size_t>(i);
+      p.add(whole.id[k], whole.species[k], whole.radius[k], 1017, whole.x[k]);
+    }
+    WedgeImages images;
+    wedge_images(p.x, wedge, cell, images);
+    PairList mine;
+    search_pairs(p, images, cell, skin, filter, mine, &grid);
+    using P = std::tuple<std::int32_t, std::int32_t, int>;
+    std::vector<P> got, want;
+    auto owned = [&](std::int32_t g) { return s.owner(whole.x[static_cast<std::size_t>(g)]) == r; };
+    for (std::size_t q = 0; q < mine.size(); ++q) {
+      const std::int32_t a = local[static_cast<std::size_t>(mine.a[q])], b = local[static_cast<std::size_t>(mine.b[q])];
+      if (owned(a) || owned(b)) got.emplace_back(a, b, mine.image[q]);
+    }
+    for (std::size_t q = 0; q < one.size(); ++q)
+      if (owned(one.a[q]) || owned(one.b[q])) want.emplace_back(one.a[q], one.b[q], one.image[q]);
+    EXPECT_EQ(got, want) << "rank " << r << " of " << ranks;
+    EXPECT_LT(local.size(), whole.size()) << "rank " << r << " holds every particle: the ghost rule is vacuous";
+    covered += want.size();
+  }
+  EXPECT_GE(covered, one.size());  // every pair touches an owned particle of some rank
+  EXPECT_GT(one.size(), whole.size() / 4);  // a bed with pairs across the cuts, not a gas
+}
+
+TEST(SectorDomain, EachRanksPairsAreTheOneProcessPairsOfItsParticlesInOrder) {
+  // 700 spheres of 1 mm in a 90-degree wedge, r in [8, 30) mm, 20 mm high
+  // (random_bed's exclusion volume ~27 %): pairs across the cuts and the faces.
+  const Particles bed = test::random_bed(700, 0.001, 0.008, 0.030, 0.020, kPi / 2, 7);
+  for (int ranks : {2, 3, 4}) expect_rank_lists_match(bed, wedge_of(90), ranks);
+}
+
+TEST(SectorDomain, AFullCellsFirstAndLastSectorsAreNeighbours) {
+  const Particles bed = test::random_bed(1200, 0.001, 0.010, 0.030, 0.010, 2 * kPi, 11);
+  for (int ranks : {2, 3}) expect_rank_lists_match(bed, Wedge{}, ranks);
+}
+
+TEST(SectorDomain, ScatterKeepsOwnedParticlesAndTheirListPartners) {
+  const Particles bed = test::random_bed(600, 0.001, 0.008, 0.030, 0.020, kPi / 2, 3);
+  EngineState whole;
+  whole.p = bed;
+  const Wedge w = wedge_of(90);
+  WedgeImages images;
+  wedge_images(bed.x, w, 0.0023, images);
+  search_pairs(bed, images, 0.0023, 3e-4, candidate_filter_function(PairKernel::Scalar), whole.pairs);
+  const parallel::SectorDomain d(w, 1, 3);
+  std::vector<std::uint8_t> owned;
+  const std::vector<std::int32_t> local = d.local_subset(whole, owned);
+  std::size_t n_owned = 0;
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const bool o = d.sectors().owner(bed.x[static_cast<std::size_t>(local[k])]) == 1;
+    EXPECT_EQ(owned[k] != 0, o);
+    n_owned += o;
+  }
+  for (std::size_t q = 0; q < whole.pairs.size(); ++q) {
+    const std::int32_t a = whole.pairs.a[q], b = whole.pairs.b[q];
+    const bool touches = d.sectors().owner(bed.x[static_cast<std::size_t>(a)]) == 1 ||
+                         d.sectors().owner(bed.x[static_cast<std::size_t>(b)]) == 1;
+    if (!touches) continue;
+    EXPECT_TRUE(std::binary_search(local.begin(), local.end(), a));
+    EXPECT_TRUE(std::binary_search(local.begin(), local.end(), b));
+  }
+  EXPECT_GT(n_owned, 100u);  // a third of 600, roughly
+  EXPECT_LT(local.size(), 500u);
+}
+
+}  // namespace
+}  // namespace shz
