@@ -138,12 +138,15 @@ add_test(NAME bench.compare_targets
 # on 1-4 ranks, resume across rank counts, SIGTERM to mpirun. Run one at a
 # time: each starts up to 4 ranks.
 if(MPI_CXX_FOUND)
-  foreach(case digests resume signal)
-    add_test(NAME parallel.mpi_${case}
-             COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
-                     --binary $<TARGET_FILE:shearzone> --mpirun ${MPIEXEC_EXECUTABLE} --case ${case})
-    set_tests_properties(parallel.mpi_${case} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
-  endforeach()
+  set(shz_mpi_runs ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
+      --binary $<TARGET_FILE:shearzone> --mpirun ${MPIEXEC_EXECUTABLE})
+  add_test(NAME parallel.mpi_digests_1_2 COMMAND ${shz_mpi_runs} --case digests --layouts 1x1,2x1)
+  add_test(NAME parallel.mpi_digests_3_4 COMMAND ${shz_mpi_runs} --case digests --layouts 3x1,4x1)
+  add_test(NAME parallel.mpi_digests_2x2 COMMAND ${shz_mpi_runs} --case digests --layouts 2x2)
+  add_test(NAME parallel.mpi_resume COMMAND ${shz_mpi_runs} --case resume)
+  add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
+  set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
+                       parallel.mpi_resume parallel.mpi_signal PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up
 # archives; Debian's python3, where numpy, matplotlib and pytest are installed.

@@ -5,13 +5,15 @@ with one process (docs/mpi.md). The expected digest is not a constant: it is
 the final_state_digest of the same config run by one plain process (no
 mpirun), which every rank count and thread count must reproduce bit for bit.
 
-  mpi_runs.py --binary build/shearzone --mpirun mpirun --case digests
+  mpi_runs.py --binary build/shearzone --mpirun mpirun --case digests [--layouts 1x1,2x1,...]
       1 process; mpirun -np 1, 2, 3, 4 with 1 thread; -np 2 with 2 threads
+      (--layouts: which of them, RANKSxTHREADS)
   mpi_runs.py ... --case resume
       3 ranks to lambda 0.2, resumed to 0.4 on 2 ranks, and a copy on 1
       process: both equal the uninterrupted 1-process run
   mpi_runs.py ... --case signal
-      SIGTERM to mpirun (3 ranks) mid-shear: exit 130, a checkpoint; resumed
+      SIGTERM to mpirun (3 ranks) mid-shear: the ranks stop at one step and
+      rank 0 writes a checkpoint; resumed
       on 2 ranks it ends as the uninterrupted run
 
 Exit status 0: passed; otherwise the failing check (the work dir is kept).
@@ -41,6 +43,8 @@ def env():
     e["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
     e["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
     e["OMPI_MCA_rmaps_base_oversubscribe"] = "1"
+    # Waiting ranks yield the core (this machine is shared; docs/mpi.md).
+    e["OMPI_MCA_mpi_yield_when_idle"] = "1"
     return e
 
 
@@ -86,7 +90,8 @@ def resume(args, d, ranks, lam=LAMBDA):
 def case_digests(args, work):
     want = digest(shear(args, work, "one"))
     print("one process: %s" % want)
-    for ranks, threads in [(1, 1), (2, 1), (3, 1), (4, 1), (2, 2)]:
+    layouts = [tuple(int(v) for v in l.split("x")) for l in args.layouts.split(",")]
+    for ranks, threads in layouts:
         got = digest(shear(args, work, "r%d_t%d" % (ranks, threads), ranks, threads))
         print("%d ranks x %d threads: %s" % (ranks, threads, got))
         if got != want:
@@ -124,8 +129,11 @@ def case_signal(args, work):
     out = p.communicate(timeout=120)[0]
     print("SIGTERM: rc %d" % p.returncode)
     ck = [f for f in os.listdir(os.path.join(d, "checkpoints")) if f.endswith(".h5")]
-    if p.returncode != 130 or "checkpoint written" not in out:
-        fail("SIGTERM to mpirun: exit %d (want 130), output:\n%s" % (p.returncode, out[-2000:]))
+    # The ranks exit 130 after rank 0's checkpoint; OpenMPI's mpirun, itself
+    # signalled, exits with its own status (1 with OpenMPI 4.1), so the
+    # check is the message, the checkpoint and the resume.
+    if p.returncode == 0 or "checkpoint written" not in out or "interrupted at step" not in out:
+        fail("SIGTERM to mpirun: exit %d, output:\n%s" % (p.returncode, out[-2000:]))
     print("checkpoints: %s" % sorted(ck))
     resume(args, d, 2, lam)
     got = digest(d)
@@ -140,6 +148,7 @@ def main():
     ap.add_argument("--mpirun", default="mpirun")
     ap.add_argument("--case", choices=["digests", "resume", "signal"], required=True)
     ap.add_argument("--work", default=None)
+    ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
