@@ -21,6 +21,8 @@ if(SHZ_PYTHON AND NOT SHZ_SANITIZE AND NOT SHZ_FUZZ)
   endif()
   find_package(pybind11 CONFIG QUIET)
   if(pybind11_FOUND)
+    # src/parallel/ is compiled here without SHZ_HAVE_MPI: the module is
+    # one process (docs/mpi.md).
     file(GLOB shz_py_engine_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*/*.cpp)
     file(GLOB shz_py_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/src/*.cpp)
     # NO_EXTRAS: no link-time optimisation (minutes on a 2-core machine, and

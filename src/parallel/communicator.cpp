@@ -76,6 +76,7 @@ double max_all(double v) { SHZ_REDUCE(double, MPI_DOUBLE, MPI_MAX) }
 double min_all(double v) { SHZ_REDUCE(double, MPI_DOUBLE, MPI_MIN) }
 long max_all(long v) { SHZ_REDUCE(long, MPI_LONG, MPI_MAX) }
 long sum_all(long v) { SHZ_REDUCE(long, MPI_LONG, MPI_SUM) }
+double sum_all(double v) { SHZ_REDUCE(double, MPI_DOUBLE, MPI_SUM) }
 bool any_rank(bool v) { return max_all(v ? 1L : 0L) != 0; }
 
 bool root_says(bool v) {

@@ -31,6 +31,7 @@ double max_all(double v);
 double min_all(double v);
 long max_all(long v);
 long sum_all(long v);
+double sum_all(double v);
 bool any_rank(bool v);     // true on every rank when it is true on one
 bool root_says(bool v);    // rank 0's value on every rank
 long root_value(long v);   // rank 0's value on every rank

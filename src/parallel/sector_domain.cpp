@@ -90,9 +90,12 @@ std::vector<T> pick(const std::vector<T>& v, const std::vector<std::int32_t>& id
   for (std::size_t k = 0; k < idx.size(); ++k) o[k] = v[static_cast<std::size_t>(idx[k])];
   return o;
 }
-std::vector<std::vector<char>> bytes_of(std::vector<Out>& o) {
+std::vector<std::vector<char>> bytes_of(std::vector<Out>& o, long long& counter) {
   std::vector<std::vector<char>> b(o.size());
-  for (std::size_t r = 0; r < o.size(); ++r) b[r] = std::move(o[r].b);
+  for (std::size_t r = 0; r < o.size(); ++r) {
+    counter += static_cast<long long>(o[r].b.size());
+    b[r] = std::move(o[r].b);
+  }
   return b;
 }
 
@@ -212,6 +215,7 @@ void SectorDomain::gather(EngineState& s, int n_walls) {
     o.put(pl.nxf[q]);
     o.put(pl.overlap[q]);
   }
+  gather_bytes_ += static_cast<long long>(o.b.size());
   const auto all = all_gather(o.b);
   std::size_t total = 0;
   for (const auto& b : all) {
@@ -339,8 +343,8 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
       o.put(k.h);
     }
   }
-  const auto got = all_to_all(bytes_of(mig));
-  const auto got_springs = all_to_all(bytes_of(spr));
+  const auto got = all_to_all(bytes_of(mig, rebuild_bytes_));
+  const auto got_springs = all_to_all(bytes_of(spr, rebuild_bytes_));
   for (const auto& b : got) {
     In in(b);
     while (in.more()) g.push_back(get_particle(in, mine));
@@ -376,6 +380,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
       keys.put(code(mine.x[i]));
       keys.put(g[i]);
     }
+    rebuild_bytes_ += static_cast<long long>(keys.b.size());
     const auto all = gather_to_root(keys.b);
     std::vector<std::vector<char>> reply;
     if (rank_ == 0) {
@@ -420,7 +425,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
     sectors_.near(mine.x[i], reach, rank_, near);
     for (int r : near) put_particle(gh[static_cast<std::size_t>(r)], mine, i, g[i]);
   }
-  const auto got_ghosts = all_to_all(bytes_of(gh));
+  const auto got_ghosts = all_to_all(bytes_of(gh, rebuild_bytes_));
   Particles ghosts;
   std::vector<std::int64_t> gg;
   std::vector<int> gowner;

@@ -35,6 +35,10 @@ class SectorDomain final : public RankDomain {
   const Sectors& sectors() const { return sectors_; }
   const RankHalo& halo() const { return halo_; }
   const std::vector<std::int64_t>& global_index() const { return gidx_; }
+  // Bytes this rank sent in the rebuilds' messages (migration, springs,
+  // re-sort keys, ghosts, halo requests) and in the whole-cell gathers.
+  long long rebuild_bytes() const { return rebuild_bytes_; }
+  long long gather_bytes() const { return gather_bytes_; }
   // The local subset scatter() takes of a whole state, without messages:
   // the owned particles, and the partners of their pairs (the list may be
   // a rebuild old: the owned particles' partners, wherever they moved).
@@ -47,6 +51,7 @@ class SectorDomain final : public RankDomain {
   std::vector<std::int64_t> gidx_;   // per local particle, ascending
   std::vector<std::uint8_t> owned_;  // per local particle
   RankHalo halo_;
+  long long rebuild_bytes_ = 0, gather_bytes_ = 0;
 };
 
 }  // namespace shz::parallel

@@ -244,7 +244,27 @@ class Driver {
   // (engine/rank_domain.hpp) and takes the same decisions; rank 0 alone
   // writes and prints (docs/mpi.md).
   void attach_ranks() {
-    if (parallel::size() > 1) engine_->set_rank_domain(std::make_shared<parallel::SectorDomain>(engine_->wedge()));
+    if (parallel::size() == 1) return;
+    ranks_ = std::make_shared<parallel::SectorDomain>(engine_->wedge());
+    engine_->set_rank_domain(ranks_);
+  }
+  // The ranks' traffic of this session per step, mean and largest over the
+  // ranks (collective: every rank calls it), for the log (docs/mpi.md).
+  std::string rank_traffic() {
+    if (!ranks_) return "";
+    const double steps = static_cast<double>(std::max(1L, ranks_->halo().exchanges()));
+    const double halo = static_cast<double>(ranks_->halo().bytes_sent()) / steps;
+    const double rebuild = static_cast<double>(ranks_->rebuild_bytes()) / steps;
+    const double gather = static_cast<double>(ranks_->gather_bytes()) / steps;
+    const double k = parallel::size();
+    std::ostringstream os;
+    os.precision(4);
+    os << parallel::size() << " ranks, bytes sent per step and rank (mean / largest): ghost exchange "
+       << parallel::sum_all(halo) / k << " / " << parallel::max_all(halo) << ", rebuilds " << parallel::sum_all(rebuild) / k
+       << " / " << parallel::max_all(rebuild) << ", whole-cell gathers " << parallel::sum_all(gather) / k << " / "
+       << parallel::max_all(gather) << "; ghosts on rank 0: " << ranks_->halo().ghosts() << " of "
+       << engine_->particles().size() << " particles";
+    return os.str();
   }
   void log(const std::string& s) {
     if (writer_) dir_.log(s);
@@ -356,6 +376,7 @@ class Driver {
     std::ostringstream os;
     os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "
        << j["particle_steps_per_second"].get<double>() << " particle-steps/s on " << threads_ << " threads";
+    if (ranks_) os << " per rank; " << rank_traffic();
     log(os.str());
     if (!req_.quiet && writer_) std::cerr << "shearzone: " << os.str() << "\n";
   }
@@ -372,6 +393,7 @@ class Driver {
   RunOutputs out_;
   std::unique_ptr<Engine> engine_;
   bool writer_ = true;  // rank 0 (or the only process)
+  std::shared_ptr<parallel::SectorDomain> ranks_;  // with several ranks
   DriverState st_;
   int threads_ = 1;
   double session_start_ = 0, last_checkpoint_ = 0, wall_before_ = 0;
