@@ -135,7 +135,8 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
 # MPI runs of the tiny cell against one process (docs/mpi.md): the digest
-# on 1-4 ranks, resume across rank counts, SIGTERM to mpirun. Run one at a
+# on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
+# rank. Run one at a
 # time: each starts up to 4 ranks.
 if(MPI_CXX_FOUND)
   set(shz_mpi_runs ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
@@ -145,8 +146,9 @@ if(MPI_CXX_FOUND)
   add_test(NAME parallel.mpi_digests_2x2 COMMAND ${shz_mpi_runs} --case digests --layouts 2x2)
   add_test(NAME parallel.mpi_resume COMMAND ${shz_mpi_runs} --case resume)
   add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
+  add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
   set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
-                       parallel.mpi_resume parallel.mpi_signal PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up
 # archives; Debian's python3, where numpy, matplotlib and pytest are installed.

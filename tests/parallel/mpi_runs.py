@@ -15,6 +15,9 @@ mpirun), which every rank count and thread count must reproduce bit for bit.
       SIGTERM to mpirun (3 ranks) mid-shear: the ranks stop at one step and
       rank 0 writes a checkpoint; resumed
       on 2 ranks it ends as the uninterrupted run
+  mpi_runs.py ... --case die
+      SIGKILL to one of 3 ranks: mpirun ends the run with an error; the
+      newest checkpoint resumes (one process) to the uninterrupted end
 
 Exit status 0: passed; otherwise the failing check (the work dir is kept).
 """
@@ -142,17 +145,46 @@ def case_signal(args, work):
     print("resumed: %s" % got)
 
 
+def case_die(args, work):
+    want = digest(shear(args, work, "one"))
+    d = os.path.join(work, "r3")
+    cmd = mpi(args, 3) + [args.binary, "run", TINY, "--out", d, "--threads", "1"] + sets(2.0) + [
+        "--set", "checkpoint.interval_s=0.3"]
+    p = subprocess.Popen(cmd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    ckdir = os.path.join(d, "checkpoints")
+    t0 = time.time()
+    while not (os.path.isdir(ckdir) and len([f for f in os.listdir(ckdir) if f.endswith(".h5")]) >= 2):
+        if p.poll() is not None or time.time() - t0 > 200:
+            fail("the 3-rank run ended or stalled before its second checkpoint")
+        time.sleep(0.2)
+    ranks = subprocess.run(["pgrep", "-P", str(p.pid)], stdout=subprocess.PIPE, text=True).stdout.split()
+    if len(ranks) != 3:
+        fail("mpirun's children: %s (want 3 ranks)" % ranks)
+    os.kill(int(ranks[-1]), signal.SIGKILL)
+    out = p.communicate(timeout=120)[0]
+    print("one rank killed: mpirun rc %d" % p.returncode)
+    if p.returncode == 0 or "exited on signal 9" not in out:
+        fail("a killed rank: mpirun exit %d, output:\n%s" % (p.returncode, out[-2000:]))
+    # The newest checkpoint is whole and resumes (on one process) to the
+    # uninterrupted run's end.
+    resume(args, d, 0, LAMBDA)
+    got = digest(d)
+    if got != want:
+        fail("a rank killed on 3, resumed on 1: %s, uninterrupted %s" % (got, want))
+    print("resumed: %s" % got)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
     ap.add_argument("--mpirun", default="mpirun")
-    ap.add_argument("--case", choices=["digests", "resume", "signal"], required=True)
+    ap.add_argument("--case", choices=["digests", "resume", "signal", "die"], required=True)
     ap.add_argument("--work", default=None)
     ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
-    {"digests": case_digests, "resume": case_resume, "signal": case_signal}[args.case](args, work)
+    {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die}[args.case](args, work)
     if args.work is None:
         shutil.rmtree(work, ignore_errors=True)
     print("mpi_runs %s: passed" % args.case)
