@@ -42,6 +42,16 @@ Session::Session(int& argc, char**& argv) {
 #else
   (void)argc;
   (void)argv;
+  // Started by mpirun with several ranks, a build without MPI would run
+  // that many separate copies of the cell into one run directory.
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* k = std::getenv(v);
+    if (k != nullptr && std::atoi(k) > 1) {
+      std::fprintf(stderr, "shearzone: error: started as one of %s MPI ranks, but built without MPI (CMake found "
+                           "none: docs/mpi.md)\n", k);
+      std::exit(2);
+    }
+  }
 #endif
 }
 
@@ -134,6 +144,8 @@ std::vector<std::vector<char>> all_to_all(const std::vector<std::vector<char>>& 
   std::vector<std::vector<char>> out(k);
   for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
   return out;
+#else
+  return {};  // not reached: one rank returned above
 #endif
 }
 
@@ -154,6 +166,8 @@ std::vector<std::vector<char>> all_gather(const std::vector<char>& send) {
   std::vector<std::vector<char>> out(k);
   for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
   return out;
+#else
+  return {};  // not reached: one rank returned above
 #endif
 }
 
@@ -176,6 +190,8 @@ std::vector<std::vector<char>> gather_to_root(const std::vector<char>& send) {
   out.resize(k);
   for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
   return out;
+#else
+  return {};  // not reached: one rank returned above
 #endif
 }
 
@@ -199,6 +215,8 @@ std::vector<char> scatter_from_root(const std::vector<std::vector<char>>& out) {
   std::vector<char> rb(static_cast<std::size_t>(n));
   MPI_Scatterv(sb.data(), sc.data(), sd.data(), MPI_BYTE, rb.data(), n, MPI_BYTE, 0, MPI_COMM_WORLD);
   return rb;
+#else
+  return {};  // not reached: one rank returned above
 #endif
 }
 
