@@ -147,6 +147,16 @@ if(MPI_CXX_FOUND)
   add_test(NAME parallel.mpi_resume COMMAND ${shz_mpi_runs} --case resume)
   add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
   add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
+  # The building blocks with real messages (tests/parallel/mpi/).
+  add_executable(mpi_domain_check ${CMAKE_SOURCE_DIR}/tests/parallel/mpi/domain_check.cpp)
+  target_link_libraries(mpi_domain_check PRIVATE shz_parallel GTest::gtest)
+  foreach(np 2 3 4)
+    add_test(NAME parallel.mpi_domain_${np}
+             COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+                     OMPI_MCA_mpi_yield_when_idle=1
+                     ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np ${np} $<TARGET_FILE:mpi_domain_check>)
+    set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  endforeach()
   set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
                        parallel.mpi_resume parallel.mpi_signal parallel.mpi_die PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
