@@ -137,8 +137,9 @@ add_test(NAME bench.compare_targets
 # MPI runs of the tiny cell against one process (docs/mpi.md): the digest
 # on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
 # rank. Run one at a
-# time: each starts up to 4 ranks.
-if(MPI_CXX_FOUND)
+# time: each starts up to 4 ranks. Not in the sanitizer build: mpirun'd
+# processes under ASan were not tried.
+if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   set(shz_mpi_runs ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
       --binary $<TARGET_FILE:shearzone> --mpirun ${MPIEXEC_EXECUTABLE})
   add_test(NAME parallel.mpi_digests_1_2 COMMAND ${shz_mpi_runs} --case digests --layouts 1x1,2x1)
