@@ -30,6 +30,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# MPI (docs/mpi.md): one cell over several ranks when found; without it the
+# parallel layer builds its one-rank version and everything runs as before.
+find_package(MPI COMPONENTS CXX)
 
 include_directories(${CMAKE_BINARY_DIR}/generated)
 
@@ -65,7 +68,15 @@ shz_layer(core DEPS OpenMP::OpenMP_CXX)
 shz_layer(contact DEPS shz_core)
 shz_layer(geometry DEPS shz_contact)
 shz_layer(engine DEPS shz_geometry)
-shz_layer(setup DEPS shz_engine)
+# The ranks' decomposition, halo and migration (src/parallel/), the only
+# layer that calls MPI; the engine reaches it through engine/rank_domain.hpp.
+if(MPI_CXX_FOUND)
+  shz_layer(parallel DEPS shz_engine MPI::MPI_CXX)
+  target_compile_definitions(shz_parallel PRIVATE SHZ_HAVE_MPI=1)
+else()
+  shz_layer(parallel DEPS shz_engine)
+endif()
+shz_layer(setup DEPS shz_parallel)
 shz_layer(analysis DEPS shz_setup GSL::gsl)
 shz_layer(io DEPS shz_analysis PkgConfig::TOMLPP nlohmann_json::nlohmann_json hdf5::hdf5)
 shz_layer(run DEPS shz_io)
@@ -104,7 +115,7 @@ include(GoogleTest)
 # translation unit, where GCC notes each wide vector argument's ABI.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/core/test_simd_pack.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # One test executable per layer so a layer's tests build on their own.
-foreach(layer core contact geometry engine setup analysis io run study cli)
+foreach(layer core contact geometry engine parallel setup analysis io run study cli)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${layer}/*.cpp)
   if(tsrcs)
     add_executable(test_${layer} ${tsrcs})
@@ -123,6 +134,33 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+# MPI runs of the tiny cell against one process (docs/mpi.md): the digest
+# on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
+# rank. Run one at a
+# time: each starts up to 4 ranks. Not in the sanitizer build: mpirun'd
+# processes under ASan were not tried.
+if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
+  set(shz_mpi_runs ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/parallel/mpi_runs.py
+      --binary $<TARGET_FILE:shearzone> --mpirun ${MPIEXEC_EXECUTABLE})
+  add_test(NAME parallel.mpi_digests_1_2 COMMAND ${shz_mpi_runs} --case digests --layouts 1x1,2x1)
+  add_test(NAME parallel.mpi_digests_3_4 COMMAND ${shz_mpi_runs} --case digests --layouts 3x1,4x1)
+  add_test(NAME parallel.mpi_digests_2x2 COMMAND ${shz_mpi_runs} --case digests --layouts 2x2)
+  add_test(NAME parallel.mpi_resume COMMAND ${shz_mpi_runs} --case resume)
+  add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
+  add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
+  # The building blocks with real messages (tests/parallel/mpi/).
+  add_executable(mpi_domain_check ${CMAKE_SOURCE_DIR}/tests/parallel/mpi/domain_check.cpp)
+  target_link_libraries(mpi_domain_check PRIVATE shz_parallel GTest::gtest)
+  foreach(np 2 3 4)
+    add_test(NAME parallel.mpi_domain_${np}
+             COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+                     OMPI_MCA_mpi_yield_when_idle=1
+                     ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np ${np} $<TARGET_FILE:mpi_domain_check>)
+    set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  endforeach()
+  set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
+                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up
 # archives; Debian's python3, where numpy, matplotlib and pytest are installed.
 add_test(NAME scripts.protocol_report
