@@ -122,28 +122,46 @@ void abort_all(const std::string& why) {
   std::abort();
 }
 
+#ifdef SHZ_HAVE_MPI
+namespace {
+
+// The displacements of a v-collective's blocks from their byte counts;
+// returns the total.
+std::size_t offsets(const std::vector<int>& counts, std::vector<int>& displ) {
+  std::size_t t = 0;
+  displ.resize(counts.size());
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    displ[r] = as_int(t);
+    t += static_cast<std::size_t>(counts[r]);
+  }
+  return t;
+}
+
+// A received buffer cut back into its ranks' blocks.
+std::vector<std::vector<char>> split(const std::vector<char>& buf, const std::vector<int>& counts,
+                                     const std::vector<int>& displ) {
+  std::vector<std::vector<char>> out(counts.size());
+  for (std::size_t r = 0; r < counts.size(); ++r)
+    out[r].assign(buf.begin() + displ[r], buf.begin() + displ[r] + counts[r]);
+  return out;
+}
+
+}  // namespace
+#endif
+
 std::vector<std::vector<char>> all_to_all(const std::vector<std::vector<char>>& send) {
   if (!g_active || g_size == 1) return send;
 #ifdef SHZ_HAVE_MPI
   const int k = g_size;
-  std::vector<int> sc(k), rc(k), sd(k), rd(k);
+  std::vector<int> sc(k), rc(k), sd, rd;
   for (int r = 0; r < k; ++r) sc[r] = as_int(send[r].size());
   MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  std::vector<char> sb, rb;
-  std::size_t st = 0, rt = 0;
-  for (int r = 0; r < k; ++r) {
-    sd[r] = as_int(st);
-    rd[r] = as_int(rt);
-    st += static_cast<std::size_t>(sc[r]);
-    rt += static_cast<std::size_t>(rc[r]);
-  }
-  sb.reserve(st);
+  std::vector<char> sb;
+  sb.reserve(offsets(sc, sd));
   for (const auto& s : send) sb.insert(sb.end(), s.begin(), s.end());
-  rb.resize(rt);
+  std::vector<char> rb(offsets(rc, rd));
   MPI_Alltoallv(sb.data(), sc.data(), sd.data(), MPI_BYTE, rb.data(), rc.data(), rd.data(), MPI_BYTE, MPI_COMM_WORLD);
-  std::vector<std::vector<char>> out(k);
-  for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
-  return out;
+  return split(rb, rc, rd);
 #else
   return {};  // not reached: one rank returned above
 #endif
@@ -154,18 +172,11 @@ std::vector<std::vector<char>> all_gather(const std::vector<char>& send) {
 #ifdef SHZ_HAVE_MPI
   const int k = g_size;
   int n = as_int(send.size());
-  std::vector<int> rc(k), rd(k);
+  std::vector<int> rc(k), rd;
   MPI_Allgather(&n, 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  std::size_t t = 0;
-  for (int r = 0; r < k; ++r) {
-    rd[r] = as_int(t);
-    t += static_cast<std::size_t>(rc[r]);
-  }
-  std::vector<char> rb(t);
+  std::vector<char> rb(offsets(rc, rd));
   MPI_Allgatherv(send.data(), n, MPI_BYTE, rb.data(), rc.data(), rd.data(), MPI_BYTE, MPI_COMM_WORLD);
-  std::vector<std::vector<char>> out(k);
-  for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
-  return out;
+  return split(rb, rc, rd);
 #else
   return {};  // not reached: one rank returned above
 #endif
@@ -176,20 +187,13 @@ std::vector<std::vector<char>> gather_to_root(const std::vector<char>& send) {
 #ifdef SHZ_HAVE_MPI
   const int k = g_size;
   int n = as_int(send.size());
-  std::vector<int> rc(k), rd(k);
+  std::vector<int> rc(k), rd;
   MPI_Gather(&n, 1, MPI_INT, rc.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::size_t t = 0;
-  for (int r = 0; r < k; ++r) {
-    rd[r] = as_int(t);
-    t += static_cast<std::size_t>(rc[r]);
-  }
+  const std::size_t t = offsets(rc, rd);  // only rank 0's counts are filled
   std::vector<char> rb(g_rank == 0 ? t : 0);
   MPI_Gatherv(send.data(), n, MPI_BYTE, rb.data(), rc.data(), rd.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-  std::vector<std::vector<char>> out;
-  if (g_rank != 0) return out;
-  out.resize(k);
-  for (int r = 0; r < k; ++r) out[r].assign(rb.begin() + rd[r], rb.begin() + rd[r] + rc[r]);
-  return out;
+  if (g_rank != 0) return {};
+  return split(rb, rc, rd);
 #else
   return {};  // not reached: one rank returned above
 #endif
