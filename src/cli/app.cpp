@@ -30,8 +30,12 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : run::kExitBadInput;
   }
-  if (parallel::size() > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume")) {
-    std::cerr << "shearzone: error: only run and resume run on several MPI ranks (docs/mpi.md); this is rank "
+  // One case of a study on several ranks is the Slurm array's task with
+  // [slurm] ranks > 1 (docs/cluster.md); the study's other modes are one process.
+  const bool study_case = app.got_subcommand("study") && app.get_subcommand("study")->count("--case-index") > 0;
+  if (parallel::size() > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume") && !study_case) {
+    std::cerr << "shearzone: error: only run, resume and study --case-index run on several MPI ranks (docs/mpi.md); "
+                 "this is rank "
               << parallel::rank() << " of " << parallel::size() << "\n";
     return run::kExitBadInput;
   }

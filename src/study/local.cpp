@@ -38,6 +38,7 @@
 #include "io/run_directory.hpp"
 #include "io/runtime_env.hpp"
 #include "io/signal_guard.hpp"
+#include "parallel/communicator.hpp"
 #include "run/simulation.hpp"
 #include "study/study.hpp"
 
@@ -556,35 +557,52 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
                                 std::to_string(cases.size()) + " cases (indices 0 to " +
                                 std::to_string(static_cast<long>(cases.size()) - 1) + ")");
   const StudyCase& c = cases[static_cast<std::size_t>(index)];
+  // On several MPI ranks (srun, docs/mpi.md) every rank runs the case's cell
+  // together; rank 0 alone locks, logs, prints and archives, and the ranks
+  // agree on the plan before any of them writes.
+  const bool root = parallel::is_root();
   if (c.same_as >= 0) {
-    std::fprintf(stderr, "study: case %d (%s) has the model of case %d (%s) and shares its run; nothing to do\n",
-                 index, c.name.c_str(), c.same_as, cases[static_cast<std::size_t>(c.same_as)].name.c_str());
+    if (root)
+      std::fprintf(stderr, "study: case %d (%s) has the model of case %d (%s) and shares its run; nothing to do\n",
+                   index, c.name.c_str(), c.same_as, cases[static_cast<std::size_t>(c.same_as)].name.c_str());
     return run::kExitOk;
   }
   if (threads <= 0) {
     if (const char* e = std::getenv("SLURM_CPUS_PER_TASK")) threads = std::max(0, std::atoi(e));
   }
   if (threads <= 0) threads = s.threads;
-  fs::create_directories(s.out + "/cases");
-  const CaseLock lock = lock_case(s, c);
-  if (lock.busy) {
-    std::fprintf(stderr, "study: case %d (%s) is being run by %s; nothing to do\n", index, c.name.c_str(),
-                 lock.holder.describe().c_str());
+  CaseLock lock;
+  if (root) {
+    fs::create_directories(s.out + "/cases");
+    lock = lock_case(s, c);
+  }
+  if (parallel::root_says(lock.busy)) {
+    if (root)
+      std::fprintf(stderr, "study: case %d (%s) is being run by %s; nothing to do\n", index, c.name.c_str(),
+                   lock.holder.describe().c_str());
     return run::kExitOk;
   }
   const CasePlan p = plan_case(s, c, restart_stale);
+  if (parallel::root_value(static_cast<long>(p.action)) != static_cast<long>(p.action))
+    parallel::abort_all("the ranks see case " + c.name + " in different states (is " + s.out +
+                        " on a file system every node shares?)");
+  parallel::barrier();  // every rank has read the case's state before rank 0 writes to it
   const std::string dir = case_dir(s, c);
   std::string job;
   if (const char* j = std::getenv("SLURM_JOB_ID")) job = std::string(" (slurm job ") + j + ")";
   if (p.action == CasePlan::Skip) {
-    std::fprintf(stderr, "study: case %d/%zu %s is finished; nothing to do\n", index, cases.size(), c.name.c_str());
-    archive_case(s, c);
+    if (root) {
+      std::fprintf(stderr, "study: case %d/%zu %s is finished; nothing to do\n", index, cases.size(), c.name.c_str());
+      archive_case(s, c);
+    }
     return run::kExitOk;
   }
   const char* what = p.action == CasePlan::Resume ? "resuming" : "starting";
-  std::fprintf(stderr, "study: case %d/%zu %s: %s%s in %s\n", index, cases.size(), c.name.c_str(), what,
-               p.note.empty() ? "" : (" (" + p.note + ")").c_str(), dir.c_str());
-  study_log(s, std::string(what) + " case " + std::to_string(index) + " " + c.name + job);
+  if (root) {
+    std::fprintf(stderr, "study: case %d/%zu %s: %s%s in %s\n", index, cases.size(), c.name.c_str(), what,
+                 p.note.empty() ? "" : (" (" + p.note + ")").c_str(), dir.c_str());
+    study_log(s, std::string(what) + " case " + std::to_string(index) + " " + c.name + job);
+  }
   run::RunRequest req{dir, threads, p.action == CasePlan::Fresh, false};
   int rc;
   try {
@@ -598,8 +616,10 @@ int run_case_index(const StudySpec& s, const std::vector<StudyCase>& cases, int 
     std::fprintf(stderr, "study: case %d (%s): %s; nothing to do\n", index, c.name.c_str(), e.what());
     return run::kExitOk;
   }
-  study_log(s, "case " + std::to_string(index) + " " + c.name + " exit " + std::to_string(rc) + job);
-  if (rc == run::kExitOk) archive_case(s, c);
+  if (root) {
+    study_log(s, "case " + std::to_string(index) + " " + c.name + " exit " + std::to_string(rc) + job);
+    if (rc == run::kExitOk) archive_case(s, c);
+  }
   return rc;
 }
 

@@ -67,7 +67,7 @@ std::string write_slurm(const StudySpec& s, const std::vector<StudyCase>& cases,
     << "#SBATCH --array=0-" << (n - 1);
   if (sl.max_parallel > 0) a << "%" << sl.max_parallel;
   a << "\n"
-    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --ntasks=" << sl.ranks << "\n"
     << "#SBATCH --cpus-per-task=" << sl.cpus_per_task << "\n";
   if (!sl.time.empty()) a << "#SBATCH --time=" << sl.time << "\n";
   if (!sl.mem.empty()) a << "#SBATCH --mem=" << sl.mem << "\n";
@@ -79,7 +79,9 @@ std::string write_slurm(const StudySpec& s, const std::vector<StudyCase>& cases,
   a << "\nset -eu\n";
   setup_lines(a, sl);
   a << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
-    << "exec " << sq(exe) << " study " << sq(s.file) << " --out " << sq(s.out)
+    // Several ranks: one case on all of them, one cell split by sectors (docs/mpi.md).
+    << "exec " << (sl.ranks > 1 ? "srun --ntasks=" + std::to_string(sl.ranks) + " " : std::string()) << sq(exe)
+    << " study " << sq(s.file) << " --out " << sq(s.out)
     << " --case-index \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
   write_script(dir + "/array.sbatch", a.str());
 
@@ -113,10 +115,11 @@ std::string write_slurm(const StudySpec& s, const std::vector<StudyCase>& cases,
   write_script(dir + "/submit.sh", sub.str());
 
   std::fprintf(stderr,
-               "study: wrote %s/array.sbatch (%zu array tasks, %d CPUs each), collect.sbatch and submit.sh\n"
+               "study: wrote %s/array.sbatch (%zu array tasks, %d rank%s of %d CPUs each), collect.sbatch and submit.sh\n"
                "  submit with: bash %s/submit.sh\n"
                "  (cases in %s/cases, task logs in %s/logs)\n",
-               dir.c_str(), n, sl.cpus_per_task, dir.c_str(), s.out.c_str(), dir.c_str());
+               dir.c_str(), n, sl.ranks, sl.ranks == 1 ? "" : "s", sl.cpus_per_task, dir.c_str(), s.out.c_str(),
+               dir.c_str());
   return dir + "/array.sbatch";
 }
 

@@ -37,7 +37,7 @@ const std::vector<std::string>& top_keys() {
 }
 const std::vector<std::string>& slurm_keys() {
   static const std::vector<std::string> k = {"cpus_per_task", "time", "collect_time", "partition", "account",
-                                             "qos", "mem", "max_parallel", "sbatch", "setup"};
+                                             "qos", "mem", "max_parallel", "ranks", "sbatch", "setup"};
   return k;
 }
 
@@ -138,6 +138,7 @@ void parse_slurm(const Reader& r, const toml::table& t, SlurmSettings& s) {
     const std::string leaf(k.str());
     if (leaf == "cpus_per_task") s.cpus_per_task = static_cast<int>(r.integer(v, key, 1));
     else if (leaf == "max_parallel") s.max_parallel = static_cast<int>(r.integer(v, key, 0));
+    else if (leaf == "ranks") s.ranks = static_cast<int>(r.integer(v, key, 1));
     else if (leaf == "sbatch") {
       s.sbatch = r.strings(v, key);
       for (const auto& o : s.sbatch)

@@ -28,6 +28,7 @@ struct SweepAxis {
 // Resources of the Slurm scripts, `[slurm]` in the study file.
 struct SlurmSettings {
   int cpus_per_task = 4;
+  int ranks = 1;              // MPI ranks per case (srun), each with cpus_per_task threads (docs/mpi.md)
   std::string time;           // per array task, e.g. "12:00:00"; empty: cluster default
   std::string collect_time = "00:30:00";
   std::string partition, account, qos, mem;

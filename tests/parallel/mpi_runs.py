@@ -19,6 +19,12 @@ mpirun), which every rank count and thread count must reproduce bit for bit.
       SIGKILL to one of 3 ranks: mpirun ends the run with an error; the
       newest checkpoint resumes (one process) to the uninterrupted end
 
+  mpi_runs.py ... --case study
+      one case of a two-case study run by `study --case-index` on 2 ranks
+      (the Slurm array's task with [slurm] ranks = 2) ends on the digest of
+      the same case run by one process, and is archived once; a study
+      without --case-index is refused on ranks
+
 Exit status 0: passed; otherwise the failing check (the work dir is kept).
 """
 import argparse
@@ -174,17 +180,55 @@ def case_die(args, work):
     print("resumed: %s" % got)
 
 
+def case_study(args, work):
+    def study_file(name):
+        out = os.path.join(work, name)
+        p = os.path.join(work, name + ".toml")
+        with open(p, "w") as f:
+            f.write('base = "%s"\nout = "%s"\narchive = "%s-archive"\nX = [0]\nseeds = [5, 6]\n'
+                    'set = ["run.lambda_end=%g", "analysis.lambda_window=[0.1, %g]", "cell.wedge_angle=120"]\n'
+                    % (TINY, out, out, LAMBDA, LAMBDA))
+        return p, out
+    p1, out1 = study_file("one")
+    p2, out2 = study_file("ranks")
+    r = run([args.binary, "study", p1, "--case-index", "1", "--threads", "1"])
+    if r.returncode != 0:
+        fail("study --case-index 1 on one process exited %d" % r.returncode)
+    r = run(mpi(args, 2) + [args.binary, "study", p2, "--case-index", "1", "--threads", "1"])
+    if r.returncode != 0:
+        fail("study --case-index 1 on 2 ranks exited %d" % r.returncode)
+    want = digest(os.path.join(out1, "cases", "real_X0_s6"))
+    got = digest(os.path.join(out2, "cases", "real_X0_s6"))
+    print("case 1: one process %s, 2 ranks %s" % (want, got))
+    if got != want:
+        fail("study case on 2 ranks ends at %s, on one process at %s" % (got, want))
+    with open(os.path.join(out2 + "-archive", "cases", "real_X0_s6", "results.json")) as f:
+        if json.load(f)["final_state_digest"] != got:
+            fail("the archived case does not hold the run's digest")
+    with open(os.path.join(out2, "study.log")) as f:
+        starts = [l for l in f if "starting case 1" in l]
+    if len(starts) != 1:
+        fail("study.log has %d 'starting case 1' lines, want 1 (rank 0 alone logs)" % len(starts))
+    if os.path.exists(os.path.join(out2, "cases", "real_X0_s5")):
+        fail("case 0 was touched by --case-index 1")
+    r = run(mpi(args, 2) + [args.binary, "study", p2, "--list"])
+    # Each rank exits 2 through MPI_Abort, which OpenMPI's mpirun reports as 1.
+    if r.returncode == 0 or "only run, resume and study --case-index" not in r.stdout:
+        fail("study --list on 2 ranks: exit %d, want an error and the message" % r.returncode)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
     ap.add_argument("--mpirun", default="mpirun")
-    ap.add_argument("--case", choices=["digests", "resume", "signal", "die"], required=True)
+    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study"], required=True)
     ap.add_argument("--work", default=None)
     ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
-    {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die}[args.case](args, work)
+    {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die,
+     "study": case_study}[args.case](args, work)
     if args.work is None:
         shutil.rmtree(work, ignore_errors=True)
     print("mpi_runs %s: passed" % args.case)

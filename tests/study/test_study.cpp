@@ -215,6 +215,27 @@ TEST(StudyFits, RecoversLineAndWeightedErrors) {
 
 // --------------------------------------------------------------- slurm
 
+TEST(StudySlurm, RanksPerCaseRunTheTaskUnderSrun) {
+  // [slurm] ranks = 3: each array task is 3 Slurm tasks (MPI ranks) running
+  // the one case together through srun (docs/cluster.md).
+  const std::string dir = fresh_dir("slurm_ranks");
+  const std::string p = study_file(dir, "X = [0]\n[slurm]\nranks = 3\ncpus_per_task = 2\n");
+  ASSERT_EQ(run_cli("study " + p + " --slurm").code, 0);
+  const std::string a = read_file(dir + "/study/slurm/array.sbatch");
+  EXPECT_NE(a.find("#SBATCH --ntasks=3\n"), std::string::npos) << a;
+  EXPECT_NE(a.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << a;
+  EXPECT_NE(a.find("exec srun --ntasks=3 "), std::string::npos) << a;
+  EXPECT_EQ(std::system(("bash -n " + dir + "/study/slurm/array.sbatch").c_str()), 0);
+  // One rank (the default) keeps the plain exec.
+  const std::string q = study_file(dir, "X = [0]\n", "one");
+  ASSERT_EQ(run_cli("study " + q + " --out " + dir + "/one --slurm").code, 0);
+  const std::string b = read_file(dir + "/one/slurm/array.sbatch");
+  EXPECT_NE(b.find("#SBATCH --ntasks=1\n"), std::string::npos) << b;
+  EXPECT_EQ(b.find("srun"), std::string::npos) << b;
+  EXPECT_NE(load_error("base = \"" + tiny_config() + "\"\nX = [0]\n[slurm]\nranks = 0\n").find("slurm.ranks"),
+            std::string::npos);
+}
+
 TEST(StudySlurm, ArraySizeEqualsNumberOfCases) {
   const std::string dir = fresh_dir("slurm");
   const std::string p = study_file(dir, "X = [0]\ncases = [\"real\", \"E_real_mu_hard\"]\n[slurm]\ncpus_per_task = 3\n"
