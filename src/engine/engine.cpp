@@ -86,12 +86,15 @@ void Engine::run_steps(long n) {
   }
   if (n <= 0) return;
   domain_->scatter(st_, walls_.count());
-  own_.invalidate();
-  wall_touch_.assign(st_.p.size(), 0xFF);
+  particles_replaced();
   // Every step whole (no drift fused into the particle loop): the ghosts'
   // new x, v, w arrive between the drift and the forces.
   for (long k = 0; k < n; ++k) advance_ranked(k + 1 == n);
   domain_->gather(st_, walls_.count());
+  particles_replaced();
+}
+
+void Engine::particles_replaced() {
   own_.invalidate();
   wall_touch_.assign(st_.p.size(), 0xFF);
 }
@@ -527,8 +530,7 @@ std::size_t Engine::memory_bytes() const {
 void Engine::restore(const DataBundle& b) {
   profile_.restart_trial();  // other particles, another memory order
   restore_state(b, st_, walls_, cfg_.damping, cfg_.dt);
-  own_.invalidate();
-  wall_touch_.assign(st_.p.size(), 0xFF);
+  particles_replaced();
 }
 
 }  // namespace shz

@@ -132,6 +132,9 @@ class Engine {
   // One step on this rank's owned particles and ghosts (ranked()): drift,
   // ghosts from their owners, the rebuild decided over all ranks, forces.
   void advance_ranked(bool store_pair_results);
+  // The particle arrays were replaced (scatter, gather, restore): the
+  // threads' ownership and the wall-touch flags no longer fit them.
+  void particles_replaced();
   void rebuild();
   void rebuild_one();     // the list's build on this process's particles
   void rebuild_ranked();  // rebuild()'s steps with the ranks' redistribution between them
