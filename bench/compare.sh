@@ -14,6 +14,8 @@
 #        build/shearzone bench bench/anchor-W.toml --steps 0 --state $WORK/W.h5 --write-lammps $WORK/W.data
 #   2. times shearzone on 1 and 2 threads (JSON on stdout, progress on stderr):
 #        build/shearzone bench bench/anchor-W.toml --steps $STEPS --threads T --json --state $WORK/W.h5
+#      and, when it was built with MPI, on 2 ranks x 1 thread (docs/mpi.md):
+#        mpirun -np 2 build/shearzone bench ... --threads 1 --json --state $WORK/W.h5
 #   3. times LAMMPS (bench/lammps/anchor.in) and LIGGGHTS (bench/liggghts/anchor.in,
 #      inputs made by bench/liggghts/prepare.py) on 1 process and mpirun -np 2;
 #      particle-steps/s = atoms * steps / "Loop time"
@@ -91,6 +93,9 @@ if [ ! -x "$SZ" ]; then
   make build > "$WORK/logs/build.log" 2>&1 || die "make build failed; see $WORK/logs/build.log"
 fi
 "$SZ" bench --help > /dev/null 2>&1 || die "$SZ has no 'bench' command (rebuild: make build)"
+# shearzone on 2 MPI ranks too, when the build has MPI and mpirun is here.
+SZ_MPI=0
+if command -v mpirun > /dev/null && command -v ldd > /dev/null && ldd "$SZ" | grep -q libmpi; then SZ_MPI=1; fi
 
 LOAD0=$(cut -d' ' -f1-3 /proc/loadavg)
 
@@ -105,11 +110,11 @@ run() {
 }
 
 # particle-steps/s from shearzone's JSON (stdout only; anything before the
-# first '{' is ignored); also checks steps and threads
+# first '{' is ignored); also checks steps, threads and ranks (default 1)
 sz_rate() {
-  python3 - "$1" "$2" "$3" <<'EOF'
+  python3 - "$1" "$2" "$3" "${4:-1}" <<'EOF'
 import json, sys
-path, steps, threads = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+path, steps, threads, ranks = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 text = open(path).read()
 i = text.find("{")
 if i < 0:
@@ -120,6 +125,8 @@ for k in ("particles", "dt", "steps", "particle_steps_per_second", "threads"):
         sys.exit("%s: JSON lacks '%s'" % (path, k))
 if int(d["steps"]) != steps or int(d["threads"]) != threads:
     sys.exit("%s: ran %s steps on %s threads, asked %d on %d" % (path, d["steps"], d["threads"], steps, threads))
+if int(d.get("ranks", 1)) != ranks:
+    sys.exit("%s: ran on %s ranks, asked %d" % (path, d.get("ranks", 1), ranks))
 print("%.6g %d %.6g" % (d["particle_steps_per_second"], d["particles"], d["dt"]))
 EOF
 }
@@ -163,6 +170,16 @@ for w in $WORKLOADS; do
       SZN=$n
       record "$w" shearzone "$t" "$rep" "$rate" "$n" "dt=$dt" "$out"
     done
+    if [ "$SZ_MPI" = 1 ]; then
+      out="$L/shearzone-$w-np2-r$rep.json"
+      echo "compare.sh: $w: shearzone, 2 MPI ranks x 1 thread, $STEPS steps, repeat $rep" >&2
+      rc=0
+      OMP_NUM_THREADS=1 OMPI_MCA_mpi_yield_when_idle=1 "${MPIRUN[@]}" --bind-to none "$SZ" bench "$cfg" --steps "$STEPS" \
+        --threads 1 --json --state "$WORK/$w.h5" > "$out" 2> "${out%.json}.stderr" || rc=$?
+      [ $rc -eq 0 ] || { tail -n 20 "${out%.json}.stderr" >&2; die "$w: shearzone on 2 ranks (repeat $rep) failed (exit $rc); see $out"; }
+      r=$(sz_rate "$out" "$STEPS" 1 2) || die "$w: cannot read shearzone's JSON in $out"
+      record "$w" szranks 2 "$rep" "${r%% *}" "$SZN" "mpirun -np 2" "$out"
+    fi
     # The machine's own 2-core ceiling: two independent 1-thread runs at
     # once (no shared data, no synchronisation); their summed rate is what
     # perfect 2-thread scaling could reach here (on a VM whose two vCPUs
@@ -252,7 +269,7 @@ runs = {}
 for w, code, units, rep, rate, n, extra, log in rows:
     runs.setdefault(w, {}).setdefault("%s%s" % (code, units), []).append(
         {"repeat": int(rep), "particle_steps_per_second": float(rate), "particles": int(n), "info": extra, "log": log})
-cols = ["shearzone1", "shearzone2", "szpair2", "szcpu0", "szcpu1", "lammps1", "lammps2", "liggghts1", "liggghts2"]
+cols = ["shearzone1", "shearzone2", "szranks2", "szpair2", "szcpu0", "szcpu1", "lammps1", "lammps2", "liggghts1", "liggghts2"]
 best = {w: {c: max((r["particle_steps_per_second"] for r in runs[w].get(c, [])), default=None) for c in cols}
         for w in runs}
 
@@ -278,6 +295,15 @@ for w in workloads:
         ratio(b["shearzone2"], b["lammps2"]), ratio(b["shearzone1"], b["liggghts1"]),
         ratio(b["shearzone2"], b["liggghts2"]), ratio(b["shearzone2"], b["shearzone1"]),
         ratio(b["szpair2"], b["shearzone1"])))
+if any(best[w]["szranks2"] for w in workloads):
+    out.append("")
+    out.append("| workload | shearzone 1 rank x 2 thr | shearzone 2 ranks x 1 thr | LAMMPS mpirun -np 2 "
+               "| 2 ranks / 2 thr | 2 ranks / LAMMPS 2 |")
+    out.append("|---|---:|---:|---:|---:|---:|")
+    for w in workloads:
+        b = best[w]
+        out.append("| %s | %s | %s | %s | %s | %s |" % (w, fmt(b["shearzone2"]), fmt(b["szranks2"]), fmt(b["lammps2"]),
+                                                    ratio(b["szranks2"], b["shearzone2"]), ratio(b["szranks2"], b["lammps2"])))
 if any(best[w]["szcpu0"] for w in workloads):
     out.append("")
     # Per repeat, not the best of each column: the two pinned runs of one

@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
   // One case of a study on several ranks is the Slurm array's task with
   // [slurm] ranks > 1 (docs/cluster.md); the study's other modes are one process.
   const bool study_case = app.got_subcommand("study") && app.get_subcommand("study")->count("--case-index") > 0;
-  if (parallel::size() > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume") && !study_case) {
-    std::cerr << "shearzone: error: only run, resume and study --case-index run on several MPI ranks (docs/mpi.md); "
+  const bool ranked = app.got_subcommand("run") || app.got_subcommand("resume") || app.got_subcommand("bench");
+  if (parallel::size() > 1 && !ranked && !study_case) {
+    std::cerr << "shearzone: error: only run, resume, bench and study --case-index run on several MPI ranks "
+                 "(docs/mpi.md); "
                  "this is rank "
               << parallel::rank() << " of " << parallel::size() << "\n";
     return run::kExitBadInput;

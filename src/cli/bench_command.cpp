@@ -22,6 +22,9 @@
 #include "io/progress.hpp"
 #include "io/runtime_env.hpp"
 #include "io/source_version.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/rank_traffic.hpp"
+#include "parallel/sector_domain.hpp"
 #include "run/bed_preparation.hpp"
 #include "run/checkpoints.hpp"
 #include "run/lammps_export.hpp"
@@ -75,7 +78,9 @@ void check_bed_config(const DataBundle& b, const SimConfig& config, const std::s
 run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {
   const std::string hash = run::state_hash(m.config, run::SavedState::Bed);
   loaded = false;
-  if (!o.state.empty() && fs::exists(o.state)) {
+  // On several ranks rank 0's look decides (a bed rank 0 is writing is not
+  // there yet for the others), and every rank prepares the same bed.
+  if (!o.state.empty() && parallel::root_says(fs::exists(o.state))) {
     const DataBundle b = io::read_bundle_h5(o.state);
     check_bed_config(b, m.config, hash, o.state);
     run::PreparedBed p = run::load_bed_info(b);
@@ -83,8 +88,10 @@ run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& lo
     loaded = true;
     return p;
   }
-  const bool tty = !o.json && isatty(fileno(stderr));
-  io::Progress progress("settle", m.config.prepare.settle_max_time, tty, {});
+  const bool tty = !o.json && parallel::is_root() && isatty(fileno(stderr));
+  io::ProgressOptions quiet_ranks;
+  if (!parallel::is_root()) quiet_ranks.out = nullptr;  // rank 0 alone shows progress
+  io::Progress progress("settle", m.config.prepare.settle_max_time, tty, {}, quiet_ranks);
   auto show = [&](double t, double measure) {
     std::ostringstream ex;
     ex.precision(2);
@@ -93,7 +100,7 @@ run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& lo
   };
   run::PreparedBed p = run::prepare_bed(m, 0.0, show);
   progress.finish();
-  if (!o.state.empty()) {
+  if (!o.state.empty() && parallel::is_root()) {
     DataBundle b;
     b.insert_prefixed("state", p.state);
     run::store_bed_info(b, p);
@@ -129,7 +136,11 @@ int run_bench(const BenchOptions& o) {
   const int threads = o.threads > 0 ? o.threads : (c.run.threads > 0 ? c.run.threads : omp_get_max_threads());
   omp_set_num_threads(threads);
   const double load0 = io::load_average();
-  if (!o.json)
+  // Several MPI ranks (docs/mpi.md): every rank prepares or loads the bed and
+  // steps its sector; rank 0 alone prints and writes.
+  const bool root = parallel::is_root();
+  const bool talk = !o.json && root;
+  if (talk)
     std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
   bool loaded = false;
@@ -137,28 +148,34 @@ int run_bench(const BenchOptions& o) {
   // A cached bed is reused whatever code prepared it (it is what makes
   // timings of two commits comparable); but its settling, and so the digests
   // after shearing, are that code's. (--json: bed.prepared_by.)
-  if (loaded && !o.json && bed.prepared_by != io::source_version())
+  if (loaded && talk && bed.prepared_by != io::source_version())
     std::cerr << "shearzone bench: note: " << o.state << " was prepared by " << io::source_phrase(bed.prepared_by)
               << ", this build is " << io::source_version()
               << "; digests can differ from those of a bed prepared now (delete the file to prepare it again)\n";
-  if (!o.lammps.empty()) {
+  if (!o.lammps.empty() && root) {
     int copies = 1;
     const DataBundle full = run::replicate_to_full_cell(m, bed.state, copies);
     run::write_lammps_data(o.lammps, m, full,
                       "LAMMPS data file from shearzone bench: " + c.source + ", settled" +
                           (copies > 1 ? ", replicated " + std::to_string(copies) + "x to the full cell" : ""));
-    if (!o.json) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
+    if (talk) std::cerr << "shearzone bench: LAMMPS data written to " << o.lammps << " (+ .params)\n";
   }
 
   Engine e = run::make_engine(m);
   e.restore(bed.state);
+  std::shared_ptr<parallel::SectorDomain> domain;
+  if (parallel::size() > 1) {
+    domain = std::make_shared<parallel::SectorDomain>(e.wedge());
+    e.set_rank_domain(domain);
+  }
   if (o.steps > 0 && e.profile().tunes()) {
     // The prefetch's timing trial (engine/prefetch_tuner.hpp) runs here,
     // untimed, on the bed itself, which is then restored with the trial's
     // decision: the timed steps are the bed's as without it, and as in a
     // long run, where a trial every 20 000 steps costs ~0.1 %, rather than
     // a short timing of which the trial would be half.
-    for (int k = 0; k < 40 && !e.profile().tuner().tuned(); ++k) e.run(50);
+    // (Each rank tunes its own loop; rank 0's progress sets how long all run.)
+    for (int k = 0; k < 40 && parallel::root_says(!e.profile().tuner().tuned()); ++k) e.run(50);
     const PrefetchTuner trial = e.profile().tuner();
     e.restore(bed.state);
     e.profile().adopt_trial(trial);
@@ -168,14 +185,16 @@ int run_bench(const BenchOptions& o) {
   const std::string bed_digest = e.digest();
   const long n = static_cast<long>(e.particles().size());
   const long r0 = e.rebuilds();
+  const parallel::TrafficCounters traffic0 = domain ? parallel::TrafficCounters::of(*domain) : parallel::TrafficCounters{};
   e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
   // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
   // run/simulation.cpp): the last step of each run() stores every pair's
   // results, so the benchmark stores as often as a real run does.
-  const bool tty = !o.json && isatty(fileno(stderr));
+  const bool tty = talk && isatty(fileno(stderr));
   io::ProgressOptions po;
   po.quantity = "step";
+  if (!root) po.out = nullptr;
   io::Progress progress("bench", static_cast<double>(o.steps), tty, {}, po);
   const long chunk = std::max(1L, std::min(o.steps, 200L));
   const double c0 = io::process_cpu_seconds_now(), t0 = io::wall_seconds_now();
@@ -185,8 +204,12 @@ int run_bench(const BenchOptions& o) {
     done += k;
     progress.update(static_cast<double>(done));
   }
-  const double seconds = io::wall_seconds_now() - t0, cpu = io::process_cpu_seconds_now() - c0;
+  // The slowest rank's wall clock (the steps wait for it) and every rank's CPU.
+  const double seconds = parallel::max_all(io::wall_seconds_now() - t0);
+  const double cpu = parallel::sum_all(io::process_cpu_seconds_now() - c0);
   progress.finish();
+  const parallel::TrafficSummary traffic = parallel::TrafficSummary::over_ranks(
+      domain ? parallel::TrafficCounters::of(*domain).since(traffic0) : parallel::TrafficCounters{});
   const PhaseTimes ph = e.profile().phases();
   const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
   const PairCounts pc = count_pairs(e);
@@ -202,10 +225,13 @@ int run_bench(const BenchOptions& o) {
   const double s_step = seconds * per;
   const double s_other = std::max(0.0, s_step - ph.total() * per);
   const double engine_bytes = static_cast<double>(e.memory_bytes());
-  const double rss = io::peak_rss_bytes();
+  // Every rank's peak: the memory per particle of the whole run.
+  const double rss = parallel::sum_all(io::peak_rss_bytes());
+  const double rss_rank_max = parallel::max_all(io::peak_rss_bytes());
   const char* wp = std::getenv("OMP_WAIT_POLICY");
   const char* spin = std::getenv("GOMP_SPINCOUNT");
   const double load1 = io::load_average();
+  const int ranks = parallel::size();
 
   nlohmann::json j = {
       {"config", c.source},
@@ -217,6 +243,7 @@ int run_bench(const BenchOptions& o) {
       {"skin", m.skin},
       {"steps", o.steps},
       {"threads", threads},
+      {"ranks", ranks},
       {"kernel", pair_kernel_name(e.pair_kernel())},
       {"prefetch_from", e.profile().prefetch_from()},
       // the pair loop's prefetch at the end of the run, and (prefetch_from =
@@ -242,6 +269,7 @@ int run_bench(const BenchOptions& o) {
       {"steps_per_rebuild", rebuilds > 0 ? static_cast<double>(o.steps) / rebuilds : 0.0},
       {"engine_bytes_per_particle", n > 0 ? engine_bytes / n : 0.0},
       {"peak_rss_bytes_per_particle", n > 0 ? rss / n : 0.0},
+      {"peak_rss_bytes_largest_rank", rss_rank_max},
       {"digest", e.digest()},
       {"source_version", io::source_version()},
       {"bed", {{"loaded_from_state", loaded}, {"digest", bed_digest}, {"prepared_by", bed.prepared_by}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
@@ -251,6 +279,13 @@ int run_bench(const BenchOptions& o) {
       {"cores", omp_get_num_procs()},
       {"load_average_start", load0},
       {"load_average_end", load1}};
+  if (ranks > 1) {
+    auto mm = [](const parallel::MeanMax& v) { return nlohmann::json{{"mean", v.mean}, {"largest", v.max}}; };
+    j["bytes_sent_per_step_and_rank"] = {
+        {"ghost_exchange", mm(traffic.halo)}, {"rebuilds", mm(traffic.rebuilds)}, {"whole_cell_gathers", mm(traffic.gathers)}};
+    j["ghosts_per_rank"] = mm(traffic.ghosts);
+  }
+  if (!root) return 0;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -269,12 +304,13 @@ int run_bench(const BenchOptions& o) {
   std::cout << "config: " << c.source << "\n"
             << "particles: " << n << " (A " << m.counts.A << ", B " << m.counts.B << "; glued "
             << bed.glued_rotating + bed.glued_still << "), dt = " << m.dt << " s, skin = " << m.skin * 1e3 << " mm\n"
-            << "timed: " << o.steps << " shear steps on " << threads << " threads (pair kernel "
+            << "timed: " << o.steps << " shear steps on "
+            << (ranks > 1 ? std::to_string(ranks) + " ranks x " : std::string()) << threads << " threads (pair kernel "
             << pair_kernel_name(e.pair_kernel()) << ") in " << seconds << " s wall ("
             << cpu << " s CPU)\n"
             << "particle-steps/s: " << std::fixed << std::setprecision(0) << ps << std::defaultfloat
             << std::setprecision(4) << "\n"
-            << "per step: " << ms(s_step) << "\n"
+            << "per step: " << ms(s_step) << (ranks > 1 ? " (phases: rank 0's)" : "") << "\n"
             << "  neighbour search  " << ms(s_neigh) << "  " << share(s_neigh) << "\n"
             << "  contacts          " << ms(s_pairs) << "  " << share(s_pairs) << "\n"
             << "  walls             " << ms(s_walls) << "  " << share(s_walls)
@@ -288,7 +324,9 @@ int run_bench(const BenchOptions& o) {
             << "rebuilds: " << rebuilds << " (" << (rebuilds > 0 ? static_cast<double>(o.steps) / rebuilds : 0.0)
             << " steps each)\n"
             << "memory: engine " << (n > 0 ? engine_bytes / n : 0.0) << " bytes/particle, peak RSS "
-            << (n > 0 ? rss / n : 0.0) << " bytes/particle\n"
+            << (n > 0 ? rss / n : 0.0) << " bytes/particle"
+            << (ranks > 1 ? " (every rank's; engine: rank 0's, which holds the whole cell between runs)" : "") << "\n"
+            << (ranks > 1 ? "ranks: " + traffic.describe() + "\n" : std::string())
             << "digest: " << e.digest() << "\n"
             << io::omp_wait_summary() << ", load average " << load0 << " -> " << load1
             << " on " << omp_get_num_procs() << " cores"

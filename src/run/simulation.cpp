@@ -19,6 +19,7 @@
 #include "io/signal_guard.hpp"
 #include "io/source_version.hpp"
 #include "parallel/communicator.hpp"
+#include "parallel/rank_traffic.hpp"
 #include "parallel/sector_domain.hpp"
 #include "run/bed_preparation.hpp"
 #include "run/calibration.hpp"
@@ -252,19 +253,8 @@ class Driver {
   // ranks (collective: every rank calls it), for the log (docs/mpi.md).
   std::string rank_traffic() {
     if (!ranks_) return "";
-    const double steps = static_cast<double>(std::max(1L, ranks_->halo().exchanges()));
-    const double halo = static_cast<double>(ranks_->halo().bytes_sent()) / steps;
-    const double rebuild = static_cast<double>(ranks_->rebuild_bytes()) / steps;
-    const double gather = static_cast<double>(ranks_->gather_bytes()) / steps;
-    const double k = parallel::size();
-    std::ostringstream os;
-    os.precision(4);
-    os << parallel::size() << " ranks, bytes sent per step and rank (mean / largest): ghost exchange "
-       << parallel::sum_all(halo) / k << " / " << parallel::max_all(halo) << ", rebuilds " << parallel::sum_all(rebuild) / k
-       << " / " << parallel::max_all(rebuild) << ", whole-cell gathers " << parallel::sum_all(gather) / k << " / "
-       << parallel::max_all(gather) << "; ghosts on rank 0: " << ranks_->halo().ghosts() << " of "
-       << engine_->particles().size() << " particles";
-    return os.str();
+    return parallel::TrafficSummary::over_ranks(parallel::TrafficCounters::of(*ranks_)).describe() + " (of " +
+           std::to_string(engine_->particles().size()) + " particles)";
   }
   void log(const std::string& s) {
     if (writer_) dir_.log(s);

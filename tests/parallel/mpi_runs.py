@@ -25,6 +25,11 @@ mpirun), which every rank count and thread count must reproduce bit for bit.
       the same case run by one process, and is archived once; a study
       without --case-index is refused on ranks
 
+  mpi_runs.py ... --case bench
+      `bench` of the tiny cell on 2 ranks: one JSON object (rank 0 alone
+      prints), the digest of the same bench on one process, the ranks'
+      traffic; on 2 ranks a --state bed is prepared and written once
+
 Exit status 0: passed; otherwise the failing check (the work dir is kept).
 """
 import argparse
@@ -213,22 +218,57 @@ def case_study(args, work):
         fail("case 0 was touched by --case-index 1")
     r = run(mpi(args, 2) + [args.binary, "study", p2, "--list"])
     # Each rank exits 2 through MPI_Abort, which OpenMPI's mpirun reports as 1.
-    if r.returncode == 0 or "only run, resume and study --case-index" not in r.stdout:
+    if r.returncode == 0 or "only run, resume, bench and study --case-index" not in r.stdout:
         fail("study --list on 2 ranks: exit %d, want an error and the message" % r.returncode)
+
+
+def case_bench(args, work):
+    base = [args.binary, "bench", TINY, "--steps", "300", "--threads", "1", "--json",
+            "--set", "cell.wedge_angle=120"]
+
+    def bench(prefix, state):
+        r = run(prefix + base + ["--state", state])
+        if r.returncode != 0:
+            fail("%s bench exited %d" % (" ".join(prefix) or "one-process", r.returncode))
+        try:  # stdout only: one JSON object (mpirun merges the ranks' stdout)
+            return json.JSONDecoder().raw_decode(r.stdout[r.stdout.index("{"):])[0]
+        except ValueError as e:
+            fail("bench stdout is not one JSON object (%s): %s" % (e, r.stdout[-500:]))
+
+    one = bench([], os.path.join(work, "bed1.h5"))
+    two_bed = os.path.join(work, "bed2.h5")
+    fresh = bench(mpi(args, 2), two_bed)  # prepares the bed on both ranks, rank 0 writes it
+    if not os.path.exists(two_bed):
+        fail("2-rank bench did not write its --state bed")
+    loaded = bench(mpi(args, 2), two_bed)
+    for name, j in (("fresh", fresh), ("loaded", loaded)):
+        print("%s: ranks %d, digest %s (one process %s), ghost exchange %s B/step/rank" % (
+            name, j["ranks"], j["digest"], one["digest"], j["bytes_sent_per_step_and_rank"]["ghost_exchange"]))
+        if j["ranks"] != 2 or one["ranks"] != 1:
+            fail("bench reports ranks %d and %d, want 2 and 1" % (j["ranks"], one["ranks"]))
+        if j["digest"] != one["digest"]:
+            fail("%s 2-rank bench ends at %s, one process at %s" % (name, j["digest"], one["digest"]))
+        if j["particles"] != one["particles"]:
+            fail("2-rank bench counts %d particles, one process %d" % (j["particles"], one["particles"]))
+        # Every step exchanges ghosts across two sector faces: some bytes, each way.
+        if not j["bytes_sent_per_step_and_rank"]["ghost_exchange"]["mean"] > 0:
+            fail("2-rank bench reports no ghost exchange")
+    if not loaded["bed"]["loaded_from_state"] or fresh["bed"]["loaded_from_state"]:
+        fail("the second 2-rank bench did not load the bed the first one wrote")
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
     ap.add_argument("--mpirun", default="mpirun")
-    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study"], required=True)
+    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study", "bench"], required=True)
     ap.add_argument("--work", default=None)
     ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
     {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die,
-     "study": case_study}[args.case](args, work)
+     "study": case_study, "bench": case_bench}[args.case](args, work)
     if args.work is None:
         shutil.rmtree(work, ignore_errors=True)
     print("mpi_runs %s: passed" % args.case)
