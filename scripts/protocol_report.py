@@ -1876,7 +1876,8 @@ def section_An(A, R):
             "of the main archive added in quadrature, as for every single-run point).", ""]
     rows = []
     chi = {}
-    for X in (0.0, 0.5, 1.0):
+    xs = (0.0, 0.5, 0.75, 1.0)
+    for X in xs:
         pm = PAPER_MU0 + PAPER_A * X * X
         row = ["%g" % X, "%.3f" % pm]
         for arch in (A, R):
@@ -1911,7 +1912,7 @@ def section_An(A, R):
                                                  if isfin(n_sigma(d[0], d[1], 1.22)) else "?"))
         out.append("**%s is closer to the paper's μ(X)** at the X values both have (%s): χ² against "
                    "0.14 + 0.18 X² = %.1f (%d points) for the default A_n and %.1f (%d points) for e = 0.7%s." % (
-                       closer, ", ".join("%g" % (0.0, 0.5, 1.0)[i] for i in both), c_def, n_def, c_res, n_res,
+                       closer, ", ".join("%g" % xs[i] for i in both), c_def, n_def, c_res, n_res,
                        ("; W(0.5)/W(0): " + ", ".join(wtxt)) if wtxt else ""))
     else:
         out.append("A_n choice: " + NO_DATA + " (μ missing for one of the two settings).")
