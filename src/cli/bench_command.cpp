@@ -40,6 +40,7 @@ struct BenchOptions {
   std::string config;
   std::vector<std::string> sets;
   long steps = 2000;
+  long chunk = 200;           // steps per Engine::run call, as the run driver's longest
   int threads = 0;
   bool json = false;
   std::string state;          // cached prepared bed (HDF5)
@@ -121,6 +122,7 @@ PairCounts count_pairs(const Engine& e) {
 
 int run_bench(const BenchOptions& o) {
   if (o.steps < 0) throw std::invalid_argument("--steps must be >= 0 (got " + std::to_string(o.steps) + ")");
+  if (o.chunk < 1) throw std::invalid_argument("--chunk must be >= 1 (got " + std::to_string(o.chunk) + ")");
   if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + std::to_string(o.threads) + ")");
   const SimConfig c = config_or_quick_preset(o.config, o.sets);
   run::Model m = run::build_model(c);  // bad input fails here, before anything runs or is written
@@ -188,15 +190,16 @@ int run_bench(const BenchOptions& o) {
   const parallel::TrafficCounters traffic0 = domain ? parallel::TrafficCounters::of(*domain) : parallel::TrafficCounters{};
   e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
-  // long benchmark needs. 200 steps, as `shearzone run` polls (kMaxChunk in
-  // run/simulation.cpp): the last step of each run() stores every pair's
-  // results, so the benchmark stores as often as a real run does.
+  // long benchmark needs. 200 steps by default, as `shearzone run` polls
+  // (kMaxChunk in run/simulation.cpp): the last step of each run() stores
+  // every pair's results (and on ranks gathers the whole cell), so the
+  // benchmark does that as often as a real run does; --chunk measures it.
   const bool tty = talk && isatty(fileno(stderr));
   io::ProgressOptions po;
   po.quantity = "step";
   if (!root) po.out = nullptr;
   io::Progress progress("bench", static_cast<double>(o.steps), tty, {}, po);
-  const long chunk = std::max(1L, std::min(o.steps, 200L));
+  const long chunk = std::max(1L, std::min(o.steps, o.chunk));
   const double c0 = io::process_cpu_seconds_now(), t0 = io::wall_seconds_now();
   for (long done = 0; done < o.steps;) {
     const long k = std::min(chunk, o.steps - done);
@@ -242,6 +245,7 @@ int run_bench(const BenchOptions& o) {
       {"dt", m.dt},
       {"skin", m.skin},
       {"steps", o.steps},
+      {"chunk", o.chunk},
       {"threads", threads},
       {"ranks", ranks},
       {"kernel", pair_kernel_name(e.pair_kernel())},
@@ -342,6 +346,9 @@ void add_bench_command(CLI::App& app, CommandRegistry& reg) {
   c->add_option("config", o->config, "TOML config (default: the quick preset)");
   c->add_option("--set", o->sets, "override a config key");
   c->add_option("--steps,-n", o->steps, "shear steps timed (default 2000; 0: prepare only)");
+  c->add_option("--chunk", o->chunk,
+                "steps per engine call (default 200, the run driver's longest); each call ends in storing the "
+                "pairs' results and, on several MPI ranks, a whole-cell gather");
   c->add_option("--threads,-t", o->threads, "OpenMP threads (default: run.threads, then the OpenMP default)");
   c->add_flag("--json", o->json, "one JSON object on stdout");
   c->add_option("--state", o->state,
