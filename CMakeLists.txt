@@ -150,6 +150,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
   add_test(NAME parallel.mpi_study COMMAND ${shz_mpi_runs} --case study)
   add_test(NAME parallel.mpi_bench COMMAND ${shz_mpi_runs} --case bench)
+  add_test(NAME parallel.mpi_pvtu COMMAND ${shz_mpi_runs} --case pvtu)
   # The building blocks with real messages (tests/parallel/mpi/).
   add_executable(mpi_domain_check ${CMAKE_SOURCE_DIR}/tests/parallel/mpi/domain_check.cpp)
   target_link_libraries(mpi_domain_check PRIVATE shz_parallel GTest::gtest)
@@ -161,7 +162,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
     set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
   set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
-                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study parallel.mpi_bench
+                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study parallel.mpi_bench parallel.mpi_pvtu
                        PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up

@@ -254,8 +254,9 @@ class Fields:
 
 
 class Snapshot:
-    """One particle snapshot (.vtu): arrays read when first asked for, in the
-    file's particle order (ids give each particle's identity).
+    """One particle snapshot (.vtu, or a .pvtu and its pieces): arrays read
+    when first asked for, in the file's particle order (ids give each
+    particle's identity).
 
     positions, velocities [m/s], angular_velocities [rad/s]: (N, 3) arrays;
     radius [m]; species (0 = A, 1 = B); fixed (0 free, 1 glued turning, 2 glued still); ids.
@@ -274,10 +275,14 @@ class Snapshot:
     def __repr__(self):
         return "shearzone.Snapshot(%r)" % self.path
 
+    def _files(self):
+        # A .pvtu (a run on several MPI ranks) is its pieces, in order.
+        return _vtu.pieces(self.path) if self.path.endswith(".pvtu") else [self.path]
+
     def _arrays(self):
         if self._layout is None:
-            self._layout = _vtu.read_layout(self.path)
-        return self._layout
+            self._layout = [_vtu.read_layout(f) for f in self._files()]
+        return self._layout[0]
 
     def array(self, vtk_name):
         """Any array of the file by its VTK name."""
@@ -285,7 +290,8 @@ class Snapshot:
             arrays = self._arrays()[0]
             if vtk_name not in arrays:
                 raise KeyError("%s has no array %r (%s)" % (self.path, vtk_name, ", ".join(arrays)))
-            self._cache[vtk_name] = _vtu.read_array(self.path, arrays[vtk_name])
+            parts = [_vtu.read_array(f, lay[0][vtk_name]) for f, lay in zip(self._files(), self._layout)]
+            self._cache[vtk_name] = parts[0] if len(parts) == 1 else np.concatenate(parts)
         return self._cache[vtk_name]
 
     def __getattr__(self, name):

@@ -1,4 +1,4 @@
-"""Reads the particle snapshots (.vtu) that shearzone writes.
+"""Reads the particle snapshots (.vtu, and .pvtu in pieces) that shearzone writes.
 
 Written here rather than taken from a VTK reader (meshio, vtk): those are not
 among the package's dependencies (numpy, h5py, pandas, matplotlib), and the
@@ -55,3 +55,16 @@ def read_array(path, entry):
     nbytes = int(np.fromfile(path, dtype="<u8", count=1, offset=offset)[0])
     a = np.fromfile(path, dtype=dtype, count=nbytes // np.dtype(dtype).itemsize, offset=offset + 8)
     return a.reshape(-1, comps) if comps > 1 else a
+
+
+def pieces(path):
+    """The piece files (paths) a .pvtu lists, in its order (docs/mpi.md):
+    their arrays, concatenated, are the snapshot's."""
+    import os
+    root = ET.parse(path).getroot()
+    if root.get("type") != "PUnstructuredGrid":
+        raise ValueError("%s: not a PUnstructuredGrid file" % path)
+    out = [os.path.join(os.path.dirname(path), p.get("Source")) for p in root.iter("Piece")]
+    if not out:
+        raise ValueError("%s: lists no pieces" % path)
+    return out

@@ -88,6 +88,24 @@ def test_snapshots_positions_velocities_species(run):
     assert (last.velocities[still] == 0).all()
 
 
+def test_a_pvtu_snapshot_reads_as_its_pieces_concatenated(run, tmp_path):
+    # A run on several MPI ranks lists snap_N.pvtu, whose pieces hold slices of
+    # the particles in order (docs/mpi.md); here one .vtu serves as both pieces.
+    one = run.snapshots[-1]
+    shutil.copy(one.path, tmp_path / "p0.vtu")
+    shutil.copy(one.path, tmp_path / "p1.vtu")
+    (tmp_path / "s.pvtu").write_text('<?xml version="1.0"?>\n<VTKFile type="PUnstructuredGrid" version="1.0">'
+                                     '<PUnstructuredGrid GhostLevel="0"><Piece Source="p0.vtu"/>'
+                                     '<Piece Source="p1.vtu"/></PUnstructuredGrid></VTKFile>\n')
+    two = sz.Snapshot(str(tmp_path / "s.pvtu"))
+    n = len(one)
+    assert len(two) == 2 * n
+    np.testing.assert_array_equal(two.positions[:n], one.positions)
+    np.testing.assert_array_equal(two.positions[n:], one.positions)
+    np.testing.assert_array_equal(two.ids, np.r_[one.ids, one.ids])
+    assert two.time == one.time and two.lambda_ == one.lambda_
+
+
 def test_samples(run):
     assert len(run.samples) == run.results["analysis"]["samples"]
     s = run.samples[0]

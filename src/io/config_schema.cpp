@@ -174,6 +174,7 @@ std::vector<Field> build() {
   f.push_back(with_unit(number("output.timeseries_interval", Dimension::None, SHZ_MEMBER(output.timeseries_interval)), "rad"));
   f.push_back(number("output.settle_snapshot_interval", Dimension::Time, SHZ_MEMBER(output.settle_snapshot_interval)));
   f.push_back(integer("output.sample_snapshot_every", SHZ_MEMBER(output.sample_snapshot_every)));
+  f.push_back(integer("output.vtu_pieces_from", SHZ_MEMBER(output.vtu_pieces_from)));
 
   f.push_back(number("checkpoint.interval_s", Dimension::Time, SHZ_MEMBER(checkpoint.interval_s)));
   f.push_back(integer("checkpoint.keep", SHZ_MEMBER(checkpoint.keep)));

@@ -155,6 +155,7 @@ void validate(const SimConfig& c, const Origins& origins, const std::string& sou
   k.require(c.checkpoint.interval_s > 0, "checkpoint.interval_s", "must be > 0");
   k.require(c.checkpoint.keep >= 1, "checkpoint.keep", "must be >= 1");
   k.require(c.output.sample_snapshot_every >= 0, "output.sample_snapshot_every", "must be >= 0");
+  k.require(c.output.vtu_pieces_from >= 0, "output.vtu_pieces_from", "must be >= 0 (0 = always in pieces on several ranks)");
 
   const auto& a = c.analysis;
   k.require(a.width > 0, "analysis.width", "must be > 0");

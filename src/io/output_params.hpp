@@ -7,6 +7,7 @@ struct OutputParams {
   double timeseries_interval = 0.05; // timeseries row every this much lambda [rad]
   double settle_snapshot_interval = 0.05; // VTU snapshot interval during settling [s]; 0 = none
   long sample_snapshot_every = 1;  // store every k-th coarse-graining sample (particles + contacts) for `analyze`; 0 = none
+  long vtu_pieces_from = 100000;   // on several MPI ranks, cells of >= this many particles write VTU in pieces (.pvtu)
 };
 
 struct CheckpointParams {

@@ -193,6 +193,36 @@ void write_particles_vtu(const std::string& path, const ParticleSample& particle
   write_file_atomic(path, bytes);
 }
 
+std::string particles_pvtu_bytes(const std::vector<std::string>& pieces) {
+  const char* order = std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
+  std::ostringstream x;
+  // The arrays of particles_vtu_bytes, in its order, types and components.
+  x << "<?xml version=\"1.0\"?>\n"
+    << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"" << order
+    << "\" header_type=\"UInt64\">\n"
+    << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+    << "    <PPointData Scalars=\"radius\" Vectors=\"velocity\">\n"
+    << "      <PDataArray type=\"Float64\" Name=\"radius\"/>\n"
+    << "      <PDataArray type=\"Int32\" Name=\"species\"/>\n"
+    << "      <PDataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"/>\n"
+    << "      <PDataArray type=\"Float64\" Name=\"angular_velocity\" NumberOfComponents=\"3\"/>\n"
+    << "      <PDataArray type=\"UInt8\" Name=\"fixed\"/>\n"
+    << "      <PDataArray type=\"Int64\" Name=\"id\"/>\n"
+    << "    </PPointData>\n"
+    << "    <PPoints>\n"
+    << "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n"
+    << "    </PPoints>\n";
+  for (const auto& p : pieces) x << "    <Piece Source=\"" << xml_escape(p) << "\"/>\n";
+  x << "  </PUnstructuredGrid>\n"
+    << "</VTKFile>\n";
+  return x.str();
+}
+
+void write_particles_pvtu(const std::string& path, const std::vector<std::string>& pieces) {
+  if (pieces.empty()) throw std::runtime_error("cannot write '" + path + "': a .pvtu needs at least one piece");
+  write_file_atomic(path, particles_pvtu_bytes(pieces));
+}
+
 // ---------------------------------------------------------------------------
 
 PvdCollection::PvdCollection(std::string pvd_path) : path_(std::move(pvd_path)) {
@@ -273,7 +303,8 @@ std::vector<PvdCollection::Entry> PvdCollection::truncate_after(double t) {
 std::size_t PvdCollection::next_index() const {
   std::size_t next = 0;
   for (const auto& e : entries_) {
-    const auto dot = e.file.rfind(".vtu");
+    auto dot = e.file.rfind(".vtu");
+    if (dot == std::string::npos) dot = e.file.rfind(".pvtu");
     if (dot == std::string::npos || dot == 0) continue;
     std::size_t b = dot;
     while (b > 0 && e.file[b - 1] >= '0' && e.file[b - 1] <= '9') --b;
@@ -287,6 +318,18 @@ std::size_t PvdCollection::next_index() const {
 std::string PvdCollection::snapshot_name(std::size_t index) {
   char b[64];
   std::snprintf(b, sizeof b, "snapshots/snap_%06zu.vtu", index);
+  return b;
+}
+
+std::string PvdCollection::parallel_snapshot_name(std::size_t index) {
+  char b[64];
+  std::snprintf(b, sizeof b, "snapshots/snap_%06zu.pvtu", index);
+  return b;
+}
+
+std::string PvdCollection::piece_name(std::size_t index, int piece) {
+  char b[80];
+  std::snprintf(b, sizeof b, "snapshots/snap_%06zu_p%d.vtu", index, piece);
   return b;
 }
 

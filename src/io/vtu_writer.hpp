@@ -29,6 +29,13 @@ std::string particles_vtu_bytes(const ParticleSample& particles,
                                 double time = std::numeric_limits<double>::quiet_NaN(),
                                 double lambda = std::numeric_limits<double>::quiet_NaN());
 
+// A parallel snapshot's index (.pvtu): the arrays write_particles_vtu
+// writes, and the pieces (.vtu files, relative to the .pvtu's directory) that
+// hold them; ParaView reads the pieces as one data set, in the listed order.
+// Written atomically.
+std::string particles_pvtu_bytes(const std::vector<std::string>& pieces);
+void write_particles_pvtu(const std::string& path, const std::vector<std::string>& pieces);
+
 // snapshots.pvd. Rewritten atomically after every change, so a crash leaves
 // a collection that lists only snapshots already on disk.
 class PvdCollection {
@@ -56,12 +63,16 @@ class PvdCollection {
   const std::vector<Entry>& entries() const { return entries_; }
   const std::string& path() const { return path_; }
 
-  // One more than the largest number in a listed "..._<digits>.vtu" name
-  // (0 if none): the index of the next snapshot.
+  // One more than the largest number in a listed "..._<digits>.vtu" (or
+  // .pvtu) name (0 if none): the index of the next snapshot.
   std::size_t next_index() const;
 
   // "snapshots/snap_000012.vtu" for index 12.
   static std::string snapshot_name(std::size_t index);
+  // A snapshot in pieces: "snapshots/snap_000012.pvtu", and its piece k,
+  // "snapshots/snap_000012_p3.vtu".
+  static std::string parallel_snapshot_name(std::size_t index);
+  static std::string piece_name(std::size_t index, int piece);
 
  private:
   void save() const;

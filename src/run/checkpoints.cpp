@@ -35,6 +35,7 @@ SimConfig state_keys(const SimConfig& c, SavedState what) {
   k.run.lambda_end = d.run.lambda_end;
   k.run.threads = d.run.threads;
   k.checkpoint = d.checkpoint;
+  k.output.vtu_pieces_from = d.output.vtu_pieces_from;  // a file layout, not the state (docs/mpi.md)
   if (what == SavedState::Bed) {
     k.output = d.output;
     k.analysis = d.analysis;

@@ -1,6 +1,7 @@
 #include "run/run_outputs.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "analysis/sample_schedule.hpp"
 #include "analysis/segregation.hpp"
@@ -45,6 +46,34 @@ void RunOutputs::snapshot(const Engine& e, double lambda) {
   std::vector<std::int64_t> ids;
   const ParticleSample s = particle_sample(e, &ids);
   io::write_particles_vtu(dir_.path(name), s, ids, e.time(), lambda);
+  pvd_->add(e.time(), name);
+}
+
+std::size_t RunOutputs::next_snapshot_index() const { return pvd_->next_index(); }
+
+void RunOutputs::snapshot_piece(const Engine& e, double lambda, std::size_t index, int piece, int pieces) const {
+  dir_.ensure_subdir("snapshots");
+  std::vector<std::int64_t> ids;
+  const ParticleSample all = particle_sample(e, &ids);
+  const std::size_t n = all.size(), b = n * piece / pieces, end = n * (piece + 1) / pieces;
+  auto slice = [&](const auto& v) { return std::vector(v.begin() + b, v.begin() + end); };
+  ParticleSample s;
+  s.x = slice(all.x);
+  s.v = slice(all.v);
+  s.w = slice(all.w);
+  s.radius = slice(all.radius);
+  s.mass = slice(all.mass);
+  s.species = slice(all.species);
+  s.fixed = slice(all.fixed);
+  io::write_particles_vtu(dir_.path(io::PvdCollection::piece_name(index, piece)), s, slice(ids), e.time(), lambda);
+}
+
+void RunOutputs::add_pieced_snapshot(const Engine& e, std::size_t index, int pieces) {
+  std::vector<std::string> names;  // relative to snapshots/, where the .pvtu is
+  for (int k = 0; k < pieces; ++k)
+    names.push_back(std::filesystem::path(io::PvdCollection::piece_name(index, k)).filename().string());
+  const std::string name = io::PvdCollection::parallel_snapshot_name(index);
+  io::write_particles_pvtu(dir_.path(name), names);
   pvd_->add(e.time(), name);
 }
 
@@ -114,8 +143,12 @@ void RunOutputs::write_evolution() const {
 
 void RunOutputs::merge_results(const nlohmann::json& patch) { io::merge_into_results(dir_.path("results.json"), patch); }
 
+bool RunOutputs::final_snapshot_due(const Engine& e) const {
+  return pvd_->entries().empty() || pvd_->entries().back().timestep != e.time();
+}
+
 void RunOutputs::finish(const Engine& e, double lambda, nlohmann::json results) {
-  if (pvd_->entries().empty() || pvd_->entries().back().timestep != e.time()) snapshot(e, lambda);
+  if (final_snapshot_due(e)) snapshot(e, lambda);
   if (cg_) {
     results.update(write_analysis_outputs(dir_, *cg_, ctx_, particle_sample(e),
                                           blocks_ ? blocks_->windows() : std::vector<WindowSummary>{}));

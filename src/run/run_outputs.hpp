@@ -30,10 +30,20 @@ class RunOutputs {
   void begin_shear(double filling_height);
   void timeseries_row(const Engine& e, double lambda);
   void snapshot(const Engine& e, double lambda);
+  // A snapshot in pieces (several MPI ranks, docs/mpi.md): piece k of n is
+  // the k-th of n equal slices of the one-process particle order, written by
+  // rank k; once every piece is written, rank 0 adds the .pvtu that lists
+  // them to snapshots.pvd. `index` is next_snapshot_index() of rank 0.
+  std::size_t next_snapshot_index() const;
+  void snapshot_piece(const Engine& e, double lambda, std::size_t index, int piece, int pieces) const;
+  void add_pieced_snapshot(const Engine& e, std::size_t index, int pieces);
   // Coarse-graining samples, at fixed shear-phase step numbers.
   long steps_to_next_sample(long shear_step) const;
   void maybe_sample(const Engine& e, long shear_step, double lambda);
   void merge_results(const nlohmann::json& patch);
+  // The run ends on a snapshot of its last state: finish writes it (whole)
+  // unless the last one listed is of that time already.
+  bool final_snapshot_due(const Engine& e) const;
   void finish(const Engine& e, double lambda, nlohmann::json results);
   void save(DataBundle& b) const;
   void restore(const DataBundle& b);

@@ -178,7 +178,7 @@ class Driver {
       const long now = engine_->steps() - phase_start;
 
       if (st_.phase == kSettle) {
-        if (n_settle_snap > 0 && now % n_settle_snap == 0 && writer_) out_.snapshot(*engine_, 0.0);
+        if (n_settle_snap > 0 && now % n_settle_snap == 0) snapshot(0.0);
         if (now % n_check == 0) {
           if (!healthy()) return kExitFailure;
           if (writer_) out_.timeseries_row(*engine_, 0.0);
@@ -209,7 +209,7 @@ class Driver {
           if (writer_) out_.timeseries_row(*engine_, lambda);
           if (progress) progress->update(lambda);
         }
-        if (n_snap > 0 && now % n_snap == 0 && writer_) out_.snapshot(*engine_, lambda);
+        if (n_snap > 0 && now % n_snap == 0) snapshot(lambda);
         if (now >= m_.shear_steps()) {
           if (progress) progress->finish();
           st_.phase = kDone;
@@ -255,6 +255,21 @@ class Driver {
     if (!ranks_) return "";
     return parallel::TrafficSummary::over_ranks(parallel::TrafficCounters::of(*ranks_)).describe() + " (of " +
            std::to_string(engine_->particles().size()) + " particles)";
+  }
+  // A VTU snapshot: rank 0 writes it whole, or, for a large cell on several
+  // ranks (output.vtu_pieces_from), every rank writes its piece and rank 0
+  // then the .pvtu that lists them (docs/mpi.md). Collective on ranks.
+  void snapshot(double lambda) {
+    const int ranks = parallel::size();
+    const auto n = static_cast<long>(engine_->particles().size());
+    if (ranks == 1 || n < m_.config.output.vtu_pieces_from) {
+      if (writer_) out_.snapshot(*engine_, lambda);
+      return;
+    }
+    const auto index = static_cast<std::size_t>(parallel::root_value(writer_ ? static_cast<long>(out_.next_snapshot_index()) : 0L));
+    out_.snapshot_piece(*engine_, lambda, index, parallel::rank(), ranks);
+    parallel::barrier();  // every piece is on disk (a rank that failed has ended the run)
+    if (writer_) out_.add_pieced_snapshot(*engine_, index, ranks);
   }
   void log(const std::string& s) {
     if (writer_) dir_.log(s);
@@ -362,6 +377,9 @@ class Driver {
     j["source_version"] = io::source_version();  // of the build that finished the run (log.txt: every session's)
     j["status"] = "finished";
     j["status_message"] = "";
+    // On ranks the last snapshot is taken by all (in pieces for a large cell).
+    if (parallel::size() > 1 && parallel::root_says(writer_ && out_.final_snapshot_due(*engine_)))
+      snapshot(lambda_at(shear_steps));
     if (writer_) out_.finish(*engine_, lambda_at(shear_steps), j);
     std::ostringstream os;
     os << "done: " << shear_steps << " shear steps, digest " << engine_->digest() << ", "

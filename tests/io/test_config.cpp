@@ -481,7 +481,7 @@ TEST(Config, DifferencesNameChangedKeys) {
 TEST(Config, KeysAreUniqueAndDocumented) {
   const auto keys = config_keys();
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
-  EXPECT_EQ(keys.size(), 56u);  // the schema in io/config_schema.cpp; update with docs/config.md
+  EXPECT_EQ(keys.size(), 57u);  // the schema in io/config_schema.cpp; update with docs/config.md
   for (const char* k : {"cell.outer_radius", "cell.inner_radius", "walls.friction", "sample.case", "prepare.glue_gap",
                         "species.A.diameter", "species.B.friction", "contact.restitution_speed", "run.max_overlap",
                         "output.settle_snapshot_interval", "checkpoint.keep", "analysis.lambda_window",

@@ -203,3 +203,54 @@ TEST(PvdCollection, EscapesFileNamesAndRejectsDamage) {
             "</Collection></VTKFile>");
   EXPECT_THROW(PvdCollection{pvd}, std::runtime_error);
 }
+
+// A .pvtu must declare exactly the arrays its pieces hold (name, type,
+// components), or ParaView refuses or mislabels them.
+TEST(PvtuWriter, DeclaresThePiecesArraysAndListsThePiecesInOrder) {
+  TempDir d;
+  const std::string vtu = particles_vtu_bytes(sample(3));
+  // Point data and points; the cells' arrays are not declared (VTK's own
+  // .pvtu writer does not either: a reader takes them from the pieces).
+  std::vector<VtuArray> want;
+  for (const VtuArray& a : check_vtu(vtu, 3))
+    if (a.name != "connectivity" && a.name != "offsets" && a.name != "types") want.push_back(a);
+  ASSERT_EQ(want.size(), 7u);
+  write_particles_pvtu(d / "s.pvtu", {"s_p0.vtu", "s_p1.vtu", "a&b.vtu"});
+  const std::string s = slurp(d / "s.pvtu");
+  EXPECT_EQ(s.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\"", 0), 0u);
+  EXPECT_NE(s.find("header_type=\"UInt64\""), std::string::npos);
+  std::vector<VtuArray> got;
+  for (auto pos = s.find("<PDataArray"); pos != std::string::npos; pos = s.find("<PDataArray", pos + 1)) {
+    const std::string tag = s.substr(pos, s.find('>', pos) - pos);
+    VtuArray a;
+    a.name = attr_of(tag, "Name");
+    a.type = attr_of(tag, "type");
+    const std::string nc = attr_of(tag, "NumberOfComponents");
+    a.components = nc.empty() ? 1 : std::stoi(nc);
+    got.push_back(a);
+  }
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_EQ(got[k].name, want[k].name);
+    EXPECT_EQ(got[k].type, want[k].type) << want[k].name;
+    EXPECT_EQ(got[k].components, want[k].components) << want[k].name;
+  }
+  const auto p0 = s.find("<Piece Source=\"s_p0.vtu\"/>"), p1 = s.find("<Piece Source=\"s_p1.vtu\"/>");
+  EXPECT_NE(p0, std::string::npos);
+  EXPECT_LT(p0, p1);
+  EXPECT_NE(s.find("<Piece Source=\"a&amp;b.vtu\"/>"), std::string::npos);
+  EXPECT_FALSE(has_temp_files(d.path()));
+  EXPECT_THROW(write_particles_pvtu(d / "none.pvtu", {}), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(d / "none.pvtu"));
+}
+
+TEST(PvdCollection, CountsParallelSnapshotsInItsNumbering) {
+  TempDir d;
+  PvdCollection c(d / "snapshots.pvd");
+  c.add(0.0, PvdCollection::snapshot_name(0));
+  c.add(0.1, PvdCollection::parallel_snapshot_name(1));
+  EXPECT_EQ(PvdCollection::parallel_snapshot_name(1), "snapshots/snap_000001.pvtu");
+  EXPECT_EQ(PvdCollection::piece_name(1, 3), "snapshots/snap_000001_p3.vtu");
+  EXPECT_EQ(c.next_index(), 2u);
+  EXPECT_EQ(PvdCollection(d / "snapshots.pvd").next_index(), 2u);
+}

@@ -30,6 +30,11 @@ mpirun), which every rank count and thread count must reproduce bit for bit.
       prints), the digest of the same bench on one process, the ranks'
       traffic; on 2 ranks a --state bed is prepared and written once
 
+  mpi_runs.py ... --case pvtu
+      snapshots on 3 ranks with output.vtu_pieces_from = 0: a .pvtu per
+      snapshot and 3 pieces whose arrays, concatenated, are the one-process
+      .vtu's bit for bit; on 2 ranks below the threshold, one .vtu each
+
 Exit status 0: passed; otherwise the failing check (the work dir is kept).
 """
 import argparse
@@ -85,10 +90,10 @@ def sets(lam):
     return ["--set", "run.lambda_end=%g" % lam, "--set", "cell.wedge_angle=120", "--quiet"]
 
 
-def shear(args, work, name, ranks=0, threads=1, lam=LAMBDA):
+def shear(args, work, name, ranks=0, threads=1, lam=LAMBDA, extra=()):
     d = os.path.join(work, name)
     cmd = ([] if ranks == 0 else mpi(args, ranks)) + [args.binary, "run", TINY, "--out", d, "--threads", str(threads)]
-    r = run(cmd + sets(lam))
+    r = run(cmd + sets(lam) + list(extra))
     if r.returncode != 0:
         fail("%s exited %d" % (name, r.returncode))
     return d
@@ -257,18 +262,89 @@ def case_bench(args, work):
         fail("the second 2-rank bench did not load the bed the first one wrote")
 
 
+def read_vtu(path):
+    """{name: raw bytes} of a .vtu's appended arrays and its ascii field data,
+    for shearzone's own layout (src/io/vtu_writer.cpp: raw appended data, a
+    UInt64 byte count before each array); no numpy on every test machine."""
+    import re
+    import struct
+    data = open(path, "rb").read()
+    app = data.index(b"<AppendedData")
+    base = data.index(b"_", app) + 1
+    head = data[:app].decode()
+    arrays = {}
+    for m in re.finditer(r'<DataArray ([^>]*)format="appended" offset="(\d+)"', head):
+        name = re.search(r'Name="([^"]*)"', m.group(1)).group(1)
+        off = base + int(m.group(2))
+        (n,) = struct.unpack("<Q", data[off:off + 8])
+        arrays[name] = data[off + 8:off + 8 + n]
+    fields = dict(re.findall(r'Name="(TimeValue|lambda)" NumberOfTuples="1" format="ascii">([^<]*)<', head))
+    return arrays, fields
+
+
+def snapshots(d):
+    """The files snapshots.pvd lists, and each one's pieces count, arrays
+    (a .pvtu's: its pieces', concatenated in order) and field data."""
+    import re
+    import xml.etree.ElementTree as ET
+    names, contents = [], []
+    for ds in ET.parse(os.path.join(d, "snapshots.pvd")).getroot().iter("DataSet"):
+        f = os.path.join(d, ds.get("file"))
+        names.append(ds.get("file"))
+        files = [f]
+        if f.endswith(".pvtu"):
+            files = [os.path.join(os.path.dirname(f), p) for p in re.findall(r'<Piece Source="([^"]*)"/>', open(f).read())]
+        arrays, fields = {}, None
+        for part in files:
+            a, fd = read_vtu(part)
+            fields = fields or fd
+            for name, raw in a.items():
+                if name not in ("connectivity", "offsets", "types"):  # per piece, by construction
+                    arrays[name] = arrays.get(name, b"") + raw
+        contents.append((len(files), arrays, fields))
+    return names, contents
+
+
+def case_pvtu(args, work):
+    snap = ["--set", "output.snapshot_interval=0.1"]
+    one = shear(args, work, "one", extra=snap)
+    pieces = shear(args, work, "r3_pieces", 3, extra=snap + ["--set", "output.vtu_pieces_from=0"])
+    whole = shear(args, work, "r2_whole", 2, extra=snap)  # the tiny cell is below the default threshold
+    want = digest(one)
+    for d in (pieces, whole):
+        if digest(d) != want:
+            fail("%s ends at %s, one process at %s" % (d, digest(d), want))
+    names1, snaps1 = snapshots(one)
+    names3, snaps3 = snapshots(pieces)
+    names2, _ = snapshots(whole)
+    print("one process: %s\n3 ranks in pieces: %s\n2 ranks whole: %s" % (names1, names3, names2))
+    if names2 != names1:
+        fail("2 ranks below output.vtu_pieces_from list %s, one process %s" % (names2, names1))
+    if [n.replace(".pvtu", ".vtu") for n in names3] != names1:
+        fail("3 ranks in pieces list %s, want the one-process names as .pvtu" % names3)
+    for k, ((n1, a1, f1), (n3, a3, f3)) in enumerate(zip(snaps1, snaps3)):
+        if n3 != 3:
+            fail("snapshot %d: %d pieces, want 3" % (k, n3))
+        for name in ("Points", "velocity", "angular_velocity", "radius", "species", "fixed", "id"):
+            if a1[name] != a3[name]:
+                fail("snapshot %d: array %s of the pieces differs from the one-process .vtu" % (k, name))
+        if str(f1) != str(f3):
+            fail("snapshot %d: field data %s against %s" % (k, f3, f1))
+    print("%d snapshots: pieces concatenated = the one-process files, array by array, bit for bit" % len(snaps1))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
     ap.add_argument("--mpirun", default="mpirun")
-    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study", "bench"], required=True)
+    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study", "bench", "pvtu"], required=True)
     ap.add_argument("--work", default=None)
     ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
     {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die,
-     "study": case_study, "bench": case_bench}[args.case](args, work)
+     "study": case_study, "bench": case_bench, "pvtu": case_pvtu}[args.case](args, work)
     if args.work is None:
         shutil.rmtree(work, ignore_errors=True)
     print("mpi_runs %s: passed" % args.case)
