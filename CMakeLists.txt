@@ -136,7 +136,7 @@ add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
 # MPI runs of the tiny cell against one process (docs/mpi.md): the digest
 # on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
-# rank. Run one at a
+# rank, radial bands, rebalancing. Run one at a
 # time: each starts up to 4 ranks. Not in the sanitizer build: mpirun'd
 # processes under ASan were not tried.
 if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
@@ -149,6 +149,8 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
   add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
   add_test(NAME parallel.mpi_study COMMAND ${shz_mpi_runs} --case study)
+  add_test(NAME parallel.mpi_cut COMMAND ${shz_mpi_runs} --case cut)
+  add_test(NAME parallel.mpi_rebalance COMMAND ${shz_mpi_runs} --case rebalance)
   # The building blocks with real messages (tests/parallel/mpi/).
   add_executable(mpi_domain_check ${CMAKE_SOURCE_DIR}/tests/parallel/mpi/domain_check.cpp)
   target_link_libraries(mpi_domain_check PRIVATE shz_parallel GTest::gtest)
@@ -161,6 +163,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   endforeach()
   set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
                        parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study
+                       parallel.mpi_cut parallel.mpi_rebalance
                        PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up

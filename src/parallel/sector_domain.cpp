@@ -1,6 +1,7 @@
 #include "parallel/sector_domain.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -104,7 +105,29 @@ std::vector<std::vector<char>> bytes_of(std::vector<Out>& o, long long& counter)
 SectorDomain::SectorDomain(const Wedge& wedge) : SectorDomain(wedge, parallel::rank(), parallel::size()) {}
 
 SectorDomain::SectorDomain(const Wedge& wedge, int rank, int ranks)
-    : sectors_(Sectors::of(wedge, ranks)), rank_(rank) {}
+    : wedge_(wedge), regions_(RankRegions::sectors(wedge, ranks)), rank_(rank) {
+  if (const char* v = std::getenv("SHZ_REBALANCE_AT")) rebalance_at_ = std::stod(v);
+}
+
+void SectorDomain::choose_regions(const EngineState& whole) {
+  const Particles& w = whole.p;
+  if (w.size() == 0) return;
+  if (!chosen_) {
+    double r_max = 0;
+    for (double R : w.radius) r_max = std::max(r_max, R);
+    // The same whole state, the same regions (or refusal) on every rank.
+    regions_ = RankRegions::balanced(wedge_, regions_.ranks(), w.x, 2 * r_max);
+    chosen_ = true;
+  } else {
+    const double imb = RankRegions::imbalance(regions_.counts(w.x));
+    worst_imbalance_ = std::max(worst_imbalance_, imb);
+    if (imb > rebalance_at_) {
+      regions_ = regions_.rebalanced(w.x);
+      ++rebalances_;
+    }
+  }
+  counts_ = regions_.counts(w.x);
+}
 
 double SectorDomain::max_all(double v) { return parallel::max_all(v); }
 
@@ -114,7 +137,7 @@ std::vector<std::int32_t> SectorDomain::local_subset(const EngineState& whole,
   const std::size_t n = w.size();
   std::vector<std::uint8_t> need(n, 0);  // 2: owned, 1: ghost
   for (std::size_t i = 0; i < n; ++i)
-    if (sectors_.owner(w.x[i]) == rank_) need[i] = 2;
+    if (regions_.owner(w.x[i]) == rank_) need[i] = 2;
   const PairList& pl = whole.pairs;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const auto a = static_cast<std::size_t>(pl.a[q]), b = static_cast<std::size_t>(pl.b[q]);
@@ -133,15 +156,9 @@ std::vector<std::int32_t> SectorDomain::local_subset(const EngineState& whole,
 }
 
 void SectorDomain::scatter(EngineState& s, int n_walls) {
+  choose_regions(s);
   const Particles& w = s.p;
   const std::size_t n = w.size();
-  double rho_sum = 0, r_max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    rho_sum += std::hypot(w.x[i].x, w.x[i].y);
-    r_max = std::max(r_max, w.radius[i]);
-  }
-  // The same whole state, the same verdict on every rank.
-  if (n > 0) sectors_.check(rho_sum / static_cast<double>(n), 2 * r_max);
   std::vector<std::uint8_t> own;
   const std::vector<std::int32_t> local = local_subset(s, own);
   EngineState loc;
@@ -179,9 +196,9 @@ void SectorDomain::scatter(EngineState& s, int n_walls) {
   for (std::size_t k = 0; k < local.size(); ++k) {
     if (own[k]) continue;
     ghosts.push_back(static_cast<std::int32_t>(k));
-    owner.push_back(sectors_.owner(w.x[static_cast<std::size_t>(local[k])]));
+    owner.push_back(regions_.owner(w.x[static_cast<std::size_t>(local[k])]));
   }
-  halo_.build(gidx_, ghosts, owner, sectors_.ranks);
+  halo_.build(gidx_, ghosts, owner, regions_.ranks());
   s = std::move(loc);
 }
 
@@ -303,11 +320,52 @@ void SectorDomain::gather(EngineState& s, int n_walls) {
   s = std::move(whole);
 }
 
+void SectorDomain::rebalance(const Particles& p) {
+  // The owned counts under the present regions (a K-long all-gather); past
+  // the threshold, the regions are rebalanced on every owned position (an
+  // all-gather, 24 B per particle), the same bits on every rank: the
+  // positions are concatenated in rank order, and balancing depends only on
+  // their values (rank_regions.hpp).
+  const int nr = regions_.ranks();
+  std::vector<long> mine(static_cast<std::size_t>(nr), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (owned_[i]) ++mine[static_cast<std::size_t>(regions_.owner(p.x[i]))];
+  std::vector<char> b(mine.size() * sizeof(long));
+  std::memcpy(b.data(), mine.data(), b.size());
+  rebuild_bytes_ += static_cast<long long>(b.size());
+  std::vector<long> total(static_cast<std::size_t>(nr), 0);
+  for (const auto& got : all_gather(b)) {
+    if (got.size() != b.size()) throw std::logic_error("rank rebalance: counts of the wrong size");
+    for (int r = 0; r < nr; ++r) {
+      long c = 0;
+      std::memcpy(&c, got.data() + static_cast<std::size_t>(r) * sizeof(long), sizeof(long));
+      total[static_cast<std::size_t>(r)] += c;
+    }
+  }
+  const double imb = RankRegions::imbalance(total);
+  worst_imbalance_ = std::max(worst_imbalance_, imb);
+  counts_ = total;
+  if (imb <= rebalance_at_) return;
+  Out o;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (owned_[i]) o.put(p.x[i]);
+  rebuild_bytes_ += static_cast<long long>(o.b.size());
+  std::vector<Vec3> all;
+  for (const auto& got : all_gather(o.b)) {
+    In in(got);
+    while (in.more()) all.push_back(in.get<Vec3>());
+  }
+  regions_ = regions_.rebalanced(all);
+  counts_ = regions_.counts(all);
+  ++rebalances_;
+}
+
 void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, bool resort, double cell) {
-  const int nr = sectors_.ranks;
+  const int nr = regions_.ranks();
   const std::size_t n = p.size();
+  rebalance(p);
   std::vector<int> owner(n);
-  for (std::size_t i = 0; i < n; ++i) owner[i] = sectors_.owner(p.x[i]);
+  for (std::size_t i = 0; i < n; ++i) owner[i] = regions_.owner(p.x[i]);
   // Migration: owned particles that left the sector go to its new owner;
   // the springs go to the new owners of both particles of their pair (the
   // new owner may not have had the pair: it was another rank's then).
@@ -422,7 +480,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
   std::vector<Out> gh(static_cast<std::size_t>(nr));
   std::vector<int> near;
   for (std::size_t i = 0; i < m; ++i) {
-    sectors_.near(mine.x[i], reach, rank_, near);
+    regions_.near(mine.x[i], reach, rank_, near);
     for (int r : near) put_particle(gh[static_cast<std::size_t>(r)], mine, i, g[i]);
   }
   const auto got_ghosts = all_to_all(bytes_of(gh, rebuild_bytes_));

@@ -1,17 +1,21 @@
 #pragma once
-// One cell over MPI ranks by angular sectors (parallel/sectors.hpp): the
-// engine's RankDomain (engine/rank_domain.hpp). It keeps, per local
+// One cell over MPI ranks by regions balanced by particle count
+// (parallel/rank_regions.hpp): the engine's RankDomain
+// (engine/rank_domain.hpp). It keeps, per local
 // particle, its global index (its place in the one-process order) and
 // whether it is owned; the ghosts' exchange is the rank halo
 // (parallel/rank_halo.hpp); migration and the global re-sort run at the
 // rebuilds (redistribute), the whole-cell gather and scatter between runs.
+// The regions are chosen at the first scatter and move only where every
+// rank's ownership is set afresh anyway: at a scatter or a rebuild, when the
+// counts drift past kRebalanceAt (docs/mpi.md, "What is decomposed").
 #include <cstdint>
 #include <vector>
 
 #include "engine/rank_domain.hpp"
 #include "geometry/wedge.hpp"
 #include "parallel/rank_halo.hpp"
-#include "parallel/sectors.hpp"
+#include "parallel/rank_regions.hpp"
 
 namespace shz::parallel {
 
@@ -23,7 +27,7 @@ class SectorDomain final : public RankDomain {
   // may be called unless the ranks are real).
   SectorDomain(const Wedge& wedge, int rank, int ranks);
 
-  int ranks() const override { return sectors_.ranks; }
+  int ranks() const override { return regions_.ranks(); }
   void scatter(EngineState& s, int n_walls) override;
   void gather(EngineState& s, int n_walls) override;
   void exchange_ghosts(Particles& p) override { halo_.exchange(p); }
@@ -32,7 +36,17 @@ class SectorDomain final : public RankDomain {
   CellGrid search_grid(const std::vector<Vec3>& x, const std::vector<Vec3>& images, double cell) override;
   bool owned(std::size_t i) const override { return owned_[i] != 0; }
 
-  const Sectors& sectors() const { return sectors_; }
+  const RankRegions& regions() const { return regions_; }
+  // How often the regions moved (at a scatter or a rebuild); the largest
+  // imbalance (max / mean owned count) a check found; the owned counts per
+  // rank at the last scatter or rebuild (the same on every rank).
+  long rebalances() const { return rebalances_; }
+  double worst_imbalance() const { return worst_imbalance_; }
+  const std::vector<long>& counts() const { return counts_; }
+  // The threshold: kRebalanceAt, or SHZ_REBALANCE_AT from the environment
+  // (tests: 1 rebalances whenever the counts differ; docs/mpi.md).
+  double rebalance_at() const { return rebalance_at_; }
+  void set_rebalance_at(double v) { rebalance_at_ = v; }
   const RankHalo& halo() const { return halo_; }
   const std::vector<std::int64_t>& global_index() const { return gidx_; }
   // Bytes this rank sent in the rebuilds' messages (migration, springs,
@@ -44,9 +58,21 @@ class SectorDomain final : public RankDomain {
   // a rebuild old: the owned particles' partners, wherever they moved).
   // Returned ascending; owned_out[k]: whether local[k] is owned.
   std::vector<std::int32_t> local_subset(const EngineState& whole, std::vector<std::uint8_t>& owned_out) const;
+  // scatter()'s choice of the regions on a whole state, without messages:
+  // the first time balanced (or refused), then rebalanced past the threshold.
+  void choose_regions(const EngineState& whole);
 
  private:
-  Sectors sectors_;
+  // At a rebuild, before migration: the counts' check and the rebalance.
+  void rebalance(const Particles& p);
+
+  Wedge wedge_;
+  RankRegions regions_;
+  bool chosen_ = false;  // regions_ chosen on particles (the first scatter)
+  double rebalance_at_ = kRebalanceAt;
+  long rebalances_ = 0;
+  double worst_imbalance_ = 1.0;
+  std::vector<long> counts_;
   int rank_ = 0;
   std::vector<std::int64_t> gidx_;   // per local particle, ascending
   std::vector<std::uint8_t> owned_;  // per local particle

@@ -264,6 +264,17 @@ class Driver {
        << " / " << parallel::max_all(rebuild) << ", whole-cell gathers " << parallel::sum_all(gather) / k << " / "
        << parallel::max_all(gather) << "; ghosts on rank 0: " << ranks_->halo().ghosts() << " of "
        << engine_->particles().size() << " particles";
+    // The regions (parallel/rank_regions.hpp): every rank holds the same.
+    const double ghosts = static_cast<double>(ranks_->halo().ghosts());
+    long lo = 0, hi = 0;
+    if (!ranks_->counts().empty()) {
+      lo = *std::min_element(ranks_->counts().begin(), ranks_->counts().end());
+      hi = *std::max_element(ranks_->counts().begin(), ranks_->counts().end());
+    }
+    os << ", per rank (mean / largest) " << parallel::sum_all(ghosts) / k << " / " << parallel::max_all(ghosts)
+       << "; regions: " << ranks_->regions().describe() << ", owned per rank " << lo << " to " << hi << ", "
+       << "rebalances " << ranks_->rebalances() << " (threshold " << ranks_->rebalance_at()
+       << ", largest imbalance " << ranks_->worst_imbalance() << ")";
     return os.str();
   }
   void log(const std::string& s) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """End-to-end MPI runs of the tiny test cell (tests/cli/tiny.toml, its wedge
-widened to 120 degrees so that 4 ranks fit), compared
+widened to 120 degrees so that 4 ranks fit in angular sectors, except in
+--case cut), compared
 with one process (docs/mpi.md). The expected digest is not a constant: it is
 the final_state_digest of the same config run by one plain process (no
 mpirun), which every rank count and thread count must reproduce bit for bit.
@@ -19,6 +20,15 @@ mpirun), which every rank count and thread count must reproduce bit for bit.
       SIGKILL to one of 3 ranks: mpirun ends the run with an error; the
       newest checkpoint resumes (one process) to the uninterrupted end
 
+  mpi_runs.py ... --case cut
+      the tiny cell at its own 90 degrees on 4 ranks, where angular sectors
+      are too thin: radial bands x sectors (the log says which), the digest
+      of one process at 90 degrees
+  mpi_runs.py ... --case rebalance
+      3 ranks with SHZ_REBALANCE_AT=1 (rebalance whenever the counts
+      differ): the log counts the rebalances (> 0), the digest is one
+      process's
+
   mpi_runs.py ... --case study
       one case of a two-case study run by `study --case-index` on 2 ranks
       (the Slurm array's task with [slurm] ranks = 2) ends on the digest of
@@ -30,6 +40,7 @@ Exit status 0: passed; otherwise the failing check (the work dir is kept).
 import argparse
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -57,13 +68,18 @@ def env():
     return e
 
 
-def mpi(args, ranks):
-    return [args.mpirun, "--oversubscribe", "--bind-to", "none", "-np", str(ranks)]
+def mpi(args, ranks, export=()):
+    x = []
+    for name in export:
+        x += ["-x", name]
+    return [args.mpirun, "--oversubscribe", "--bind-to", "none"] + x + ["-np", str(ranks)]
 
 
-def run(cmd, timeout=300):
+def run(cmd, timeout=300, extra=None):
     t0 = time.time()
-    r = subprocess.run(cmd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout, text=True)
+    e = env()
+    e.update(extra or {})
+    r = subprocess.run(cmd, env=e, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout, text=True)
     print("%6.1f s  rc %d  %s" % (time.time() - t0, r.returncode, " ".join(cmd)), flush=True)
     if r.returncode != 0:
         print(r.stdout[-3000:])
@@ -75,15 +91,17 @@ def digest(d):
         return json.load(f)["final_state_digest"]
 
 
-def sets(lam):
-    # The 90-degree tiny cell fits 3 ranks (docs/mpi.md, "Limits"); 120 degrees fit 4.
-    return ["--set", "run.lambda_end=%g" % lam, "--set", "cell.wedge_angle=120", "--quiet"]
+def sets(lam, wedge=120):
+    # The 90-degree tiny cell fits 3 ranks in angular sectors, 4 with radial
+    # bands (docs/mpi.md, "Limits"); 120 degrees fit 4 in sectors.
+    return ["--set", "run.lambda_end=%g" % lam, "--set", "cell.wedge_angle=%g" % wedge, "--quiet"]
 
 
-def shear(args, work, name, ranks=0, threads=1, lam=LAMBDA):
+def shear(args, work, name, ranks=0, threads=1, lam=LAMBDA, wedge=120, extra=None):
     d = os.path.join(work, name)
-    cmd = ([] if ranks == 0 else mpi(args, ranks)) + [args.binary, "run", TINY, "--out", d, "--threads", str(threads)]
-    r = run(cmd + sets(lam))
+    cmd = ([] if ranks == 0 else mpi(args, ranks, sorted(extra or {}))) + [
+        args.binary, "run", TINY, "--out", d, "--threads", str(threads)]
+    r = run(cmd + sets(lam, wedge), extra=extra)
     if r.returncode != 0:
         fail("%s exited %d" % (name, r.returncode))
     return d
@@ -105,6 +123,47 @@ def case_digests(args, work):
         print("%d ranks x %d threads: %s" % (ranks, threads, got))
         if got != want:
             fail("%d ranks x %d threads end at digest %s, one process at %s" % (ranks, threads, got, want))
+
+
+def traffic(d):
+    # The end-of-run line with the ranks' traffic and regions (run/simulation.cpp).
+    with open(os.path.join(d, "log.txt")) as f:
+        lines = [l.strip() for l in f if "regions: " in l]
+    if not lines:
+        fail("%s/log.txt has no rank traffic line" % d)
+    print(lines[-1])
+    return lines[-1]
+
+
+def rebalances(line):
+    m = re.search(r"rebalances (\d+)", line)
+    if not m:
+        fail("no rebalance count in: " + line)
+    return int(m.group(1))
+
+
+def case_cut(args, work):
+    want = digest(shear(args, work, "one", wedge=90))
+    d = shear(args, work, "r4", 4, wedge=90)
+    got = digest(d)
+    print("90 degrees on 4 ranks: %s, one process %s" % (got, want))
+    line = traffic(d)
+    if "radial bands" not in line:
+        fail("4 ranks at 90 degrees: not cut in r: " + line)
+    if got != want:
+        fail("4 ranks with radial bands end at %s, one process at %s" % (got, want))
+
+
+def case_rebalance(args, work):
+    want = digest(shear(args, work, "one"))
+    d = shear(args, work, "r3", 3, extra={"SHZ_REBALANCE_AT": "1"})
+    got = digest(d)
+    n = rebalances(traffic(d))
+    print("3 ranks rebalancing %d times: %s, one process %s" % (n, got, want))
+    if n < 2:
+        fail("SHZ_REBALANCE_AT=1: %d rebalances, want several" % n)
+    if got != want:
+        fail("3 ranks rebalancing end at %s, one process at %s" % (got, want))
 
 
 def case_resume(args, work):
@@ -221,14 +280,15 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
     ap.add_argument("--mpirun", default="mpirun")
-    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study"], required=True)
+    ap.add_argument("--case", choices=["digests", "resume", "signal", "die", "study", "cut", "rebalance"],
+                    required=True)
     ap.add_argument("--work", default=None)
     ap.add_argument("--layouts", default="1x1,2x1,3x1,4x1,2x2", help="digests: RANKSxTHREADS,...")
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="shz-mpi-")
     os.makedirs(work, exist_ok=True)
     {"digests": case_digests, "resume": case_resume, "signal": case_signal, "die": case_die,
-     "study": case_study}[args.case](args, work)
+     "study": case_study, "cut": case_cut, "rebalance": case_rebalance}[args.case](args, work)
     if args.work is None:
         shutil.rmtree(work, ignore_errors=True)
     print("mpi_runs %s: passed" % args.case)

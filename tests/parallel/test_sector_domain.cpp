@@ -1,6 +1,8 @@
-// The ranks' building blocks without messages: the sectors' owners and
-// ghost ranks, and the ghost rule's correctness against the one-process
-// pair list (the heart of the MPI runs' bit-identity, docs/mpi.md).
+// The ranks' building blocks without messages: the ghost rule's
+// correctness against the one-process pair list (the heart of the MPI runs'
+// bit-identity, docs/mpi.md) on equal sectors, balanced sectors and bands
+// of sectors (parallel/rank_regions.hpp; its own rules: test_rank_regions.cpp),
+// and scatter's subset.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,12 +12,12 @@
 #include "engine/candidate_filter.hpp"
 #include "engine/pair_search.hpp"
 #include "parallel/sector_domain.hpp"
-#include "parallel/sectors.hpp"
+#include "parallel/rank_regions.hpp"
 
 namespace shz {
 namespace {
 
-using parallel::Sectors;
+using parallel::RankRegions;
 
 Wedge wedge_of(double deg) {
   Wedge w;
@@ -23,52 +25,13 @@ Wedge wedge_of(double deg) {
   return w;
 }
 
-TEST(Sectors, OwnersSplitTheWedgeIntoEqualAngles) {
-  const Sectors s = Sectors::of(wedge_of(90), 3);  // 30 degrees each
-  auto at = [](double deg) { return Vec3{std::cos(deg * kPi / 180), std::sin(deg * kPi / 180), 0.0}; };
-  EXPECT_EQ(s.owner(at(1)), 0);
-  EXPECT_EQ(s.owner(at(29)), 0);
-  EXPECT_EQ(s.owner(at(31)), 1);
-  EXPECT_EQ(s.owner(at(61)), 2);
-  EXPECT_EQ(s.owner(at(89.9)), 2);
-  // Past a face (between two rebuilds): the other side's sector, as its wrap will put it.
-  EXPECT_EQ(s.owner(at(-0.5)), 2);
-  EXPECT_EQ(s.owner(at(90.5)), 0);
-}
-
-TEST(Sectors, GhostRanksAreTheSectorsWithinReachAcrossFacesToo) {
-  const Sectors s = Sectors::of(wedge_of(90), 3);
-  std::vector<int> near;
-  // r = 10 mm, 1 degree past the 30-degree cut: 0.17 mm from sector 0.
-  const double r = 0.010;
-  auto at = [&](double deg) { return Vec3{r * std::cos(deg * kPi / 180), r * std::sin(deg * kPi / 180), 0.0}; };
-  s.near(at(31), 0.0005, 1, near);
-  EXPECT_EQ(near, std::vector<int>{0});
-  s.near(at(45), 0.0005, 1, near);  // 15 degrees (2.6 mm) from either cut
-  EXPECT_TRUE(near.empty());
-  s.near(at(0.5), 0.0005, 0, near);  // across the periodic face: the last sector
-  EXPECT_EQ(near, std::vector<int>{2});
-  s.near(at(0.5), 0.02, 0, near);  // reach past the axis: every other rank
-  EXPECT_EQ(near, (std::vector<int>{1, 2}));
-}
-
-TEST(Sectors, ThinSectorsAreRefusedWithTheLargestRankCountThatFits) {
-  // 90 degrees at a mean radius of 10 mm is 15.7 mm of arc; 3 diameters of 2 mm = 6 mm.
-  EXPECT_NO_THROW(Sectors::of(wedge_of(90), 2).check(0.010, 0.002));
-  try {
-    Sectors::of(wedge_of(90), 3).check(0.010, 0.002);  // 5.2 mm < 6 mm
-    FAIL() << "3 ranks accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("use at most 2 ranks"), std::string::npos) << e.what();
-  }
-}
-
 // Rank `rank` of `ranks` builds its list as an MPI rank does
 // (SectorDomain::redistribute's ghost rule, the pair search on the whole
 // cell's grid, the pairs touching an owned particle); the list, in global
 // indices, must be the one-process list's pairs touching its owned
 // particles, in the one-process order.
-void expect_rank_lists_match(const Particles& whole, const Wedge& wedge, int ranks) {
+void expect_rank_lists_match(const Particles& whole, const Wedge& wedge, const RankRegions& s) {
+  const int ranks = s.ranks();
   const double skin = 3e-4;
   double r_max = 0;
   for (double R : whole.radius) r_max = std::max(r_max, R);
@@ -79,7 +42,6 @@ void expect_rank_lists_match(const Particles& whole, const Wedge& wedge, int ran
   PairList one;
   search_pairs(whole, all_images, cell, skin, filter, one);
   const CellGrid grid = CellGrid::around(whole.x, all_images.x, cell);
-  const Sectors s = Sectors::of(wedge, ranks);
   std::size_t covered = 0;
   for (int r = 0; r < ranks; ++r) {
     std::vector<std::int32_t> local;  // global indices, ascending
@@ -107,7 +69,7 @@ void expect_rank_lists_match(const Particles& whole, const Wedge& wedge, int ran
     }
     for (std::size_t q = 0; q < one.size(); ++q)
       if (owned(one.a[q]) || owned(one.b[q])) want.emplace_back(one.a[q], one.b[q], one.image[q]);
-    EXPECT_EQ(got, want) << "rank " << r << " of " << ranks;
+    EXPECT_EQ(got, want) << "rank " << r << " of " << s.describe();
     EXPECT_LT(local.size(), whole.size()) << "rank " << r << " holds every particle: the ghost rule is vacuous";
     covered += want.size();
   }
@@ -119,12 +81,22 @@ TEST(SectorDomain, EachRanksPairsAreTheOneProcessPairsOfItsParticlesInOrder) {
   // 700 spheres of 1 mm in a 90-degree wedge, r in [8, 30) mm, 20 mm high
   // (random_bed's exclusion volume ~27 %): pairs across the cuts and the faces.
   const Particles bed = test::random_bed(700, 0.001, 0.008, 0.030, 0.020, kPi / 2, 7);
-  for (int ranks : {2, 3, 4}) expect_rank_lists_match(bed, wedge_of(90), ranks);
+  for (int ranks : {2, 3, 4}) expect_rank_lists_match(bed, wedge_of(90), RankRegions::sectors(wedge_of(90), ranks));
+}
+
+TEST(SectorDomain, BalancedSectorsAndBandsListTheOneProcessPairsInOrder) {
+  const Particles bed = test::random_bed(700, 0.001, 0.002, 0.030, 0.020, kPi / 2, 8);
+  const Wedge w = wedge_of(90);
+  for (int ranks : {2, 3, 4}) expect_rank_lists_match(bed, w, RankRegions::layout(w, ranks, 1, bed.x));
+  // Bands of sectors (2 x 2, 2 x 3, 2+3 and rings only).
+  for (auto [ranks, bands] : {std::pair{4, 2}, {6, 2}, {5, 2}, {3, 3}})
+    expect_rank_lists_match(bed, w, RankRegions::layout(w, ranks, bands, bed.x));
 }
 
 TEST(SectorDomain, AFullCellsFirstAndLastSectorsAreNeighbours) {
   const Particles bed = test::random_bed(1200, 0.001, 0.010, 0.030, 0.010, 2 * kPi, 11);
-  for (int ranks : {2, 3}) expect_rank_lists_match(bed, Wedge{}, ranks);
+  for (int ranks : {2, 3}) expect_rank_lists_match(bed, Wedge{}, RankRegions::sectors(Wedge{}, ranks));
+  expect_rank_lists_match(bed, Wedge{}, RankRegions::layout(Wedge{}, 4, 2, bed.x));
 }
 
 TEST(SectorDomain, ScatterKeepsOwnedParticlesAndTheirListPartners) {
@@ -140,14 +112,14 @@ TEST(SectorDomain, ScatterKeepsOwnedParticlesAndTheirListPartners) {
   const std::vector<std::int32_t> local = d.local_subset(whole, owned);
   std::size_t n_owned = 0;
   for (std::size_t k = 0; k < local.size(); ++k) {
-    const bool o = d.sectors().owner(bed.x[static_cast<std::size_t>(local[k])]) == 1;
+    const bool o = d.regions().owner(bed.x[static_cast<std::size_t>(local[k])]) == 1;
     EXPECT_EQ(owned[k] != 0, o);
     n_owned += o;
   }
   for (std::size_t q = 0; q < whole.pairs.size(); ++q) {
     const std::int32_t a = whole.pairs.a[q], b = whole.pairs.b[q];
-    const bool touches = d.sectors().owner(bed.x[static_cast<std::size_t>(a)]) == 1 ||
-                         d.sectors().owner(bed.x[static_cast<std::size_t>(b)]) == 1;
+    const bool touches = d.regions().owner(bed.x[static_cast<std::size_t>(a)]) == 1 ||
+                         d.regions().owner(bed.x[static_cast<std::size_t>(b)]) == 1;
     if (!touches) continue;
     EXPECT_TRUE(std::binary_search(local.begin(), local.end(), a));
     EXPECT_TRUE(std::binary_search(local.begin(), local.end(), b));
