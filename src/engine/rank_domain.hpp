@@ -43,10 +43,11 @@ class RankDomain {
   // Every ghost's x, v, w from its owner (neighbour messages).
   virtual void exchange_ghosts(Particles& p) = 0;
   virtual double max_all(double v) = 0;
-  // A rebuild's new distribution, on the wrapped local particles: owned
-  // particles that left the sector move to their new owner, the order is
+  // A rebuild's new distribution, on the wrapped local particles: the
+  // regions may move (rebalanced by count), owned particles that left this
+  // rank's region move to their new owner, the order is
   // re-sorted over the whole cell when `resort` (engine/locality_order.hpp),
-  // the ghosts are chosen afresh within `cell` of the sector, and `springs`
+  // the ghosts are chosen afresh within `cell` of the region, and `springs`
   // (this rank's kept springs on entry) gains those of the pairs that its
   // new particles bring. p is replaced by the new owned + ghosts.
   virtual void redistribute(Particles& p, std::vector<KeptSpring>& springs, bool resort, double cell) = 0;

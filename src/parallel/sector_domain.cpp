@@ -366,7 +366,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
   rebalance(p);
   std::vector<int> owner(n);
   for (std::size_t i = 0; i < n; ++i) owner[i] = regions_.owner(p.x[i]);
-  // Migration: owned particles that left the sector go to its new owner;
+  // Migration: owned particles that left the region go to its new owner;
   // the springs go to the new owners of both particles of their pair (the
   // new owner may not have had the pair: it was another rank's then).
   std::vector<Out> mig(static_cast<std::size_t>(nr)), spr(static_cast<std::size_t>(nr));
@@ -474,7 +474,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
     if (back.size() != m * sizeof(std::int64_t)) throw std::logic_error("rank re-sort: reply of the wrong size");
     std::memcpy(g.data(), back.data(), back.size());
   }
-  // Ghosts: every owned particle to the ranks whose sector it comes within
+  // Ghosts: every owned particle to the ranks whose region it comes within
   // `cell` of (the pair search's reach), with a margin for rounding.
   const double reach = cell * 1.001 + 1e-12;
   std::vector<Out> gh(static_cast<std::size_t>(nr));
