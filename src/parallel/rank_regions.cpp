@@ -56,7 +56,8 @@ RankRegions RankRegions::rebalanced(const std::vector<Vec3>& x) const {
   std::sort(sorted.begin(), sorted.end());
   r.edges_.clear();
   for (int b = 1; b < nb; ++b)
-    r.edges_.push_back(cut_at(sorted, static_cast<long long>(first_[b]) * n / ranks_, r.edges_.empty() ? 0.0 : r.edges_.back()));
+    r.edges_.push_back(
+        cut_at(sorted, static_cast<long long>(first_[b]) * n / ranks_, r.edges_.empty() ? 0.0 : r.edges_.back()));
   std::vector<std::vector<double>> th(static_cast<std::size_t>(nb));
   for (std::size_t i = 0; i < x.size(); ++i) th[static_cast<std::size_t>(r.band(rho[i]))].push_back(angle(x[i]));
   r.cuts_.assign(static_cast<std::size_t>(nb), {});

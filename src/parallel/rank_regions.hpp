@@ -49,8 +49,8 @@ class RankRegions {
   int bands() const { return static_cast<int>(first_.size()) - 1; }
   int sectors_in(int band) const { return first_[band + 1] - first_[band]; }
   double period() const { return period_; }
-  const std::vector<double>& edges() const { return edges_; }                 // interior, ascending
-  const std::vector<double>& cuts(int band) const { return cuts_[band]; }   // interior, ascending
+  const std::vector<double>& edges() const { return edges_; }              // interior, ascending
+  const std::vector<double>& cuts(int band) const { return cuts_[band]; }  // interior, ascending
   bool operator==(const RankRegions&) const = default;
   // "4 angular sectors" or "2 radial bands x 2 sectors" (logs, messages).
   std::string describe() const;
@@ -87,9 +87,9 @@ class RankRegions {
 
  private:
   int ranks_ = 1;
-  double period_ = 2 * kPi;                // the wedge's angle (2 pi: the full cell)
-  std::vector<double> edges_;              // bands - 1 radial edges
-  std::vector<int> first_{0, 1};           // per band its first rank, then ranks
+  double period_ = 2 * kPi;                    // the wedge's angle (2 pi: the full cell)
+  std::vector<double> edges_;                  // bands - 1 radial edges
+  std::vector<int> first_{0, 1};               // per band its first rank, then ranks
   std::vector<std::vector<double>> cuts_{{}};  // per band, sectors - 1 angles
 };
 

@@ -164,7 +164,8 @@ TEST(RankRegions, GhostRanksIncludeEveryRegionWithinReach) {
   const double d = 0.0025;
   const std::vector<Vec3> wedge_pts = cloud(1500, 0.0, 0.030, kPi / 2, 6);
   for (int ranks : {3, 4, 6})
-    for (int bands : {1, 2, 3}) expect_near_never_misses(RankRegions::layout(wedge_of(90), ranks, bands, wedge_pts), wedge_of(90), wedge_pts, d);
+    for (int bands : {1, 2, 3})
+      expect_near_never_misses(RankRegions::layout(wedge_of(90), ranks, bands, wedge_pts), wedge_of(90), wedge_pts, d);
   const std::vector<Vec3> full = cloud(2000, 0.0, 0.030, 2 * kPi, 7);
   for (int bands : {1, 2}) expect_near_never_misses(RankRegions::layout(Wedge{}, 6, bands, full), Wedge{}, full, d);
 }
