@@ -136,7 +136,7 @@ add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
 # MPI runs of the tiny cell against one process (docs/mpi.md): the digest
 # on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
-# rank. Run one at a
+# rank, radial bands, rebalancing. Run one at a
 # time: each starts up to 4 ranks. Not in the sanitizer build: mpirun'd
 # processes under ASan were not tried.
 if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
@@ -151,6 +151,8 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   add_test(NAME parallel.mpi_study COMMAND ${shz_mpi_runs} --case study)
   add_test(NAME parallel.mpi_bench COMMAND ${shz_mpi_runs} --case bench)
   add_test(NAME parallel.mpi_pvtu COMMAND ${shz_mpi_runs} --case pvtu)
+  add_test(NAME parallel.mpi_cut COMMAND ${shz_mpi_runs} --case cut)
+  add_test(NAME parallel.mpi_rebalance COMMAND ${shz_mpi_runs} --case rebalance)
   # The building blocks with real messages (tests/parallel/mpi/).
   add_executable(mpi_domain_check ${CMAKE_SOURCE_DIR}/tests/parallel/mpi/domain_check.cpp)
   target_link_libraries(mpi_domain_check PRIVATE shz_parallel GTest::gtest)
@@ -162,7 +164,8 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
     set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
   set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
-                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study parallel.mpi_bench parallel.mpi_pvtu
+                       parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study
+                       parallel.mpi_bench parallel.mpi_pvtu parallel.mpi_cut parallel.mpi_rebalance
                        PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 # scripts/protocol_report.py (docs/RESULTS.md's tables and figures) on made-up

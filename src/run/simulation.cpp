@@ -253,8 +253,20 @@ class Driver {
   // ranks (collective: every rank calls it), for the log (docs/mpi.md).
   std::string rank_traffic() {
     if (!ranks_) return "";
-    return parallel::TrafficSummary::over_ranks(parallel::TrafficCounters::of(*ranks_)).describe() + " (of " +
-           std::to_string(engine_->particles().size()) + " particles)";
+    std::ostringstream os;
+    os.precision(4);
+    os << parallel::TrafficSummary::over_ranks(parallel::TrafficCounters::of(*ranks_)).describe() << " (of "
+       << engine_->particles().size() << " particles)";
+    // The regions (parallel/rank_regions.hpp): every rank holds the same.
+    long lo = 0, hi = 0;
+    if (!ranks_->counts().empty()) {
+      lo = *std::min_element(ranks_->counts().begin(), ranks_->counts().end());
+      hi = *std::max_element(ranks_->counts().begin(), ranks_->counts().end());
+    }
+    os << "; regions: " << ranks_->regions().describe() << ", owned per rank " << lo << " to " << hi << ", "
+       << "rebalances " << ranks_->rebalances() << " (threshold " << ranks_->rebalance_at()
+       << ", largest imbalance " << ranks_->worst_imbalance() << ")";
+    return os.str();
   }
   // A VTU snapshot: rank 0 writes it whole, or, for a large cell on several
   // ranks (output.vtu_pieces_from), every rank writes its piece and rank 0
