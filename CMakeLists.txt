@@ -145,6 +145,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   add_test(NAME parallel.mpi_digests_1_2 COMMAND ${shz_mpi_runs} --case digests --layouts 1x1,2x1)
   add_test(NAME parallel.mpi_digests_3_4 COMMAND ${shz_mpi_runs} --case digests --layouts 3x1,4x1)
   add_test(NAME parallel.mpi_digests_2x2 COMMAND ${shz_mpi_runs} --case digests --layouts 2x2)
+  add_test(NAME parallel.mpi_digests_x2 COMMAND ${shz_mpi_runs} --case digests --layouts 1x2,3x2,4x2)
   add_test(NAME parallel.mpi_resume COMMAND ${shz_mpi_runs} --case resume)
   add_test(NAME parallel.mpi_signal COMMAND ${shz_mpi_runs} --case signal)
   add_test(NAME parallel.mpi_die COMMAND ${shz_mpi_runs} --case die)
@@ -163,7 +164,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
                      ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np ${np} $<TARGET_FILE:mpi_domain_check>)
     set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
-  set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2
+  set_tests_properties(parallel.mpi_digests_1_2 parallel.mpi_digests_3_4 parallel.mpi_digests_2x2 parallel.mpi_digests_x2
                        parallel.mpi_resume parallel.mpi_signal parallel.mpi_die parallel.mpi_study
                        parallel.mpi_bench parallel.mpi_pvtu parallel.mpi_cut parallel.mpi_rebalance
                        PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
