@@ -9,6 +9,13 @@
 
 namespace shz::test {
 
+// A wedge of `deg` degrees (360: the full cell).
+inline Wedge wedge_of(double deg) {
+  Wedge w;
+  w.angle = deg * kPi / 180;
+  return w;
+}
+
 inline Material soft_material(double mu = 0.005) { return {50e3, 0.4, mu}; }
 
 inline PairTable single_species_table(const Material& m, double A_n) {

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 
+#include "../engine/engine_fixtures.hpp"
 #include "core/rng.hpp"
 #include "parallel/rank_regions.hpp"
 
@@ -16,11 +17,7 @@ namespace {
 
 using parallel::RankRegions;
 
-Wedge wedge_of(double deg) {
-  Wedge w;
-  w.angle = deg * kPi / 180;
-  return w;
-}
+using test::wedge_of;
 
 // n points uniform in area over r in [r0, r1), angles [0, sector), z in [0, 20 mm).
 std::vector<Vec3> cloud(int n, double r0, double r1, double sector, std::uint64_t seed) {

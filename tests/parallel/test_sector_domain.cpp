@@ -19,11 +19,7 @@ namespace {
 
 using parallel::RankRegions;
 
-Wedge wedge_of(double deg) {
-  Wedge w;
-  w.angle = deg * kPi / 180;
-  return w;
-}
+using test::wedge_of;
 
 // Rank `rank` of `ranks` builds its list as an MPI rank does
 // (SectorDomain::redistribute's ghost rule, the pair search on the whole

@@ -21,6 +21,23 @@ namespace {
 
 using Triple = std::tuple<std::int64_t, std::int64_t, int>;  // id_a, id_b, image
 
+// The whole cell as SectorDomain::scatter receives it between runs: the bed
+// and its pair list, with zero springs and results.
+EngineState whole_state(const Particles& bed, const Wedge& wedge, double cell, double skin) {
+  EngineState whole;
+  whole.p = bed;
+  WedgeImages wi;
+  wedge_images(bed.x, wedge, cell, wi);
+  search_pairs(bed, wi, cell, skin, candidate_filter_function(PairKernel::Scalar), whole.pairs);
+  whole.pairs.history.assign(whole.pairs.size(), Vec3{});
+  whole.pairs.force.assign(whole.pairs.size(), Vec3{});
+  whole.pairs.nxf.assign(whole.pairs.size(), Vec3{});
+  whole.pairs.overlap.assign(whole.pairs.size(), 0.0);
+  whole.x_ref = bed.x;
+  whole.disk_torque.assign(bed.size(), 0.0);
+  return whole;
+}
+
 // A rebuild with a re-sort on every rank (SectorDomain::redistribute, from
 // p, the scattered particles at the bed's positions) against one process's
 // (Engine::rebuild_one, no wrap: the bed is inside the wedge): each rank's
@@ -97,19 +114,8 @@ TEST(RankDomain, RedistributedRanksListTheOneProcessPairsOfTheirParticles) {
   double r_max = 0;
   for (double R : bed.radius) r_max = std::max(r_max, R);
   ASSERT_LE(2 * r_max + skin, cell);
-  const CandidateFilterFn filter = candidate_filter_function(PairKernel::Scalar);
   // The whole state as scatter() receives it: a list on the bed as it is.
-  EngineState whole;
-  whole.p = bed;
-  WedgeImages wi;
-  wedge_images(bed.x, wedge, cell, wi);
-  search_pairs(bed, wi, cell, skin, filter, whole.pairs);
-  whole.pairs.history.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.force.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.nxf.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.overlap.assign(whole.pairs.size(), 0.0);
-  whole.x_ref = bed.x;
-  whole.disk_torque.assign(bed.size(), 0.0);
+  const EngineState whole = whole_state(bed, wedge, cell, skin);
 
   parallel::SectorDomain d(wedge);
   EngineState s = whole;
@@ -127,17 +133,7 @@ TEST(RankDomain, BandsAndARebalanceKeepTheOneProcessPairs) {
   wedge.angle = kPi / 4;  // 45 degrees: 3 and 4 ranks need radial bands
   const Particles bed = test::random_bed(600, 0.001, 0.002, 0.030, 0.030, wedge.angle, 9);
   const double skin = 3e-4, cell = 2 * 0.00105 + skin;
-  EngineState whole;
-  whole.p = bed;
-  WedgeImages wi;
-  wedge_images(bed.x, wedge, cell, wi);
-  search_pairs(bed, wi, cell, skin, candidate_filter_function(PairKernel::Scalar), whole.pairs);
-  whole.pairs.history.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.force.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.nxf.assign(whole.pairs.size(), Vec3{});
-  whole.pairs.overlap.assign(whole.pairs.size(), 0.0);
-  whole.x_ref = bed.x;
-  whole.disk_torque.assign(bed.size(), 0.0);
+  const EngineState whole = whole_state(bed, wedge, cell, skin);
   parallel::SectorDomain d(wedge);
   d.set_rebalance_at(parallel::kRebalanceAt);
   EngineState s = whole;
