@@ -134,6 +134,9 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bench.compare_targets
          COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_compare_targets.py)
+# bench/mpi_scaling_model.py (docs/performance.md) against hand values.
+add_test(NAME bench.mpi_scaling_model
+         COMMAND ${Python3_EXECUTABLE} -W error ${CMAKE_SOURCE_DIR}/tests/bench/test_mpi_scaling_model.py)
 # MPI runs of the tiny cell against one process (docs/mpi.md): the digest
 # on 1-4 ranks, resume across rank counts, SIGTERM to mpirun, a killed
 # rank, radial bands, rebalancing. Run one at a
