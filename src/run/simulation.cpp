@@ -55,11 +55,13 @@ struct DriverState {
   double shear_wall_seconds = 0;  // all sessions, shear phase only
   long checkpoint_seq = 0;
   std::string config_hash;
+  std::string config_toml;  // the resolved config (empty in checkpoints of older builds)
 
   void save(DataBundle& b) const {
     b.i64["driver/ints"] = {phase, shear_start_step, glued_rotating, glued_still, checkpoint_seq};
     b.f64["driver/doubles"] = {filling_height, settle_time, wall_seconds, shear_wall_seconds};
     b.attrs["config_hash"] = config_hash;
+    b.attrs["config"] = config_toml;
     b.attrs["source_version"] = io::source_version();  // the build that wrote it
   }
   void load(const DataBundle& b) {
@@ -76,6 +78,8 @@ struct DriverState {
     wall_seconds = d[2];
     shear_wall_seconds = d[3];
     config_hash = b.attr("config_hash");
+    const auto c = b.attrs.find("config");
+    config_toml = c == b.attrs.end() ? "" : c->second;
   }
 };
 
@@ -89,11 +93,34 @@ class Driver {
     engine_ = std::make_unique<Engine>(start_settling(m_, &column_height));
     attach_ranks();
     st_.config_hash = state_hash(m_.config, SavedState::Checkpoint);
+    st_.config_toml = io::resolved_config_toml(m_.config);
     if (writer_) out_.start(false, 0.0);
     std::ostringstream os;
     os << "inserted " << m_.counts.A << " A + " << m_.counts.B << " B particles in a column of "
        << column_height * 1e3 << " mm; dt = " << m_.dt << " s";
     log(os.str());
+  }
+
+  // A checkpoint resumes under the configuration it was written with. Its
+  // stored config is re-read with today's schema and compared key by key,
+  // so keys added since (at their defaults on both sides) do not refuse it;
+  // a checkpoint of an older build without one is checked by its hash.
+  void check_checkpoint_config(const DriverState& s) const {
+    if (s.config_hash == state_hash(m_.config, SavedState::Checkpoint)) return;
+    const std::string refuse = "checkpoint was written under a different configuration";
+    if (s.config_toml.empty()) throw std::runtime_error(refuse);
+    SimConfig stored;
+    try {
+      stored = io::load_config_string(s.config_toml, "the checkpoint's config");
+    } catch (const io::ConfigError& e) {
+      throw std::runtime_error(refuse + " that this build cannot read (" + e.what() + ")");
+    }
+    const std::vector<std::string> diff = state_differences(stored, m_.config, SavedState::Checkpoint);
+    if (diff.empty()) return;
+    std::string keys;
+    for (std::size_t k = 0; k < diff.size() && k < 5; ++k) keys += (k ? ", " : "") + diff[k];
+    if (diff.size() > 5) keys += ", ...";
+    throw std::runtime_error(refuse + " (differs in " + keys + ")");
   }
 
   // Loads the newest readable checkpoint; returns false if none.
@@ -104,13 +131,15 @@ class Driver {
         DataBundle b = io::read_bundle_h5(*it);
         DriverState s;
         s.load(b);
-        if (s.config_hash != state_hash(m_.config, SavedState::Checkpoint))
-          throw std::runtime_error("checkpoint was written under a different configuration");
+        check_checkpoint_config(s);
         Engine e = make_engine(m_);
         e.restore(b);
         engine_ = std::make_unique<Engine>(std::move(e));
         attach_ranks();
         st_ = s;
+        // Equal key by key: later checkpoints carry this build's config.
+        st_.config_hash = state_hash(m_.config, SavedState::Checkpoint);
+        st_.config_toml = io::resolved_config_toml(m_.config);
         // A finished run resumed with a larger run.lambda_end shears on.
         if (st_.phase == kDone && engine_->steps() - st_.shear_start_step < m_.shear_steps()) st_.phase = kShear;
         if (writer_) out_.restore(b);

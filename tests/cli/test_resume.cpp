@@ -2,6 +2,7 @@
 // newest checkpoint all resume to the bit-identical final state.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <random>
 
@@ -135,6 +136,55 @@ TEST(ResumeSlow, ResumeRefusesPhysicsChangeButExtendsLambda) {
             std::string::npos)
       << ext.out;
   EXPECT_EQ(digest_of(dir), reference_digest());
+}
+
+// The newest and the older checkpoint of a finished run in dir, rewritten by f.
+void rewrite_checkpoints(const std::string& dir, const std::function<void(DataBundle&)>& f) {
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints")) {
+    if (e.path().filename().string().rfind("ckpt_", 0) != 0) continue;
+    DataBundle b = io::read_bundle_h5(e.path().string());
+    f(b);
+    io::write_bundle_h5(e.path().string(), b);
+  }
+}
+
+// A build that adds a config key changes every config's hash; a checkpoint
+// whose stored config differs only by that key (at its default) resumes,
+// one that differs in a physics key does not, and says which.
+TEST(ResumeSlow, ACheckpointOfAnOlderSchemaResumesAndADifferentOneIsNamed) {
+  const std::string dir = fresh_dir("schema");
+  ASSERT_EQ(run_cli("run " + tiny_config() + " --out " + dir + " --quiet --threads 1 --set run.lambda_end=0.2").code, 0);
+  const std::string saved = dir + "-saved";
+  fs::remove_all(saved);
+  fs::copy(dir, saved, fs::copy_options::recursive);
+  // As an older build wrote it: no output.vtu_pieces_from line, another hash.
+  rewrite_checkpoints(dir, [](DataBundle& b) {
+    std::string t = b.attrs.at("config");
+    const auto at = t.find("vtu_pieces_from");
+    ASSERT_NE(at, std::string::npos);
+    t.erase(at, t.find('\n', at) + 1 - at);
+    b.attrs["config"] = t;
+    b.attrs["config_hash"] = "0123456789abcdef";
+  });
+  const CmdResult ok = run_cli("resume " + dir + " --quiet --threads 1 --set run.lambda_end=0.4");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_EQ(digest_of(dir), reference_digest());  // the uninterrupted run to 0.4
+
+  // Stored under other physics (species.A.friction 0.005 -> 0.3): refused, named.
+  rewrite_checkpoints(saved, [](DataBundle& b) {
+    std::string t = b.attrs.at("config");
+    const auto at = t.find("friction = 0.005");
+    ASSERT_NE(at, std::string::npos);
+    t.replace(at, std::string("friction = 0.005").size(), "friction = 0.3");
+    b.attrs["config"] = t;
+    b.attrs["config_hash"] = "0123456789abcdef";
+  });
+  const std::string before = read_file(saved + "/results.json");
+  const CmdResult bad = run_cli("resume " + saved + " --quiet --threads 1 --set run.lambda_end=0.4");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("written under a different configuration (differs in species.A.friction)"), std::string::npos)
+      << bad.out;
+  EXPECT_EQ(read_file(saved + "/results.json"), before);
 }
 
 }  // namespace
