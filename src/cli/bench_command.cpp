@@ -62,18 +62,9 @@ void check_bed_config(const DataBundle& b, const SimConfig& config, const std::s
     if (it == b.attrs.end() || it->second != hash) throw std::invalid_argument(refuse + advice);
     return;
   }
-  SimConfig stored;
-  try {
-    stored = io::load_config_string(text->second, path + " (bench/config)");
-  } catch (const io::ConfigError& e) {
-    throw std::invalid_argument(refuse + " that this build cannot read (" + e.what() + ")" + advice);
-  }
-  const std::vector<std::string> diff = run::state_differences(stored, config, run::SavedState::Bed);
-  if (diff.empty()) return;
-  std::string keys;
-  for (std::size_t k = 0; k < diff.size() && k < 5; ++k) keys += (k ? ", " : "") + diff[k];
-  if (diff.size() > 5) keys += ", ...";
-  throw std::invalid_argument(refuse + " (differs in " + keys + ")" + advice);
+  const std::string why =
+      run::stored_config_mismatch(text->second, path + " (bench/config)", config, run::SavedState::Bed);
+  if (!why.empty()) throw std::invalid_argument(refuse + why + advice);
 }
 
 run::PreparedBed obtain_bed(const run::Model& m, const BenchOptions& o, bool& loaded) {

@@ -51,4 +51,20 @@ std::vector<std::string> state_differences(const SimConfig& a, const SimConfig& 
   return io::config_differences(state_keys(a, what), state_keys(b, what));
 }
 
+std::string stored_config_mismatch(const std::string& stored_toml, const std::string& source, const SimConfig& c,
+                                   SavedState what) {
+  SimConfig stored;
+  try {
+    stored = io::load_config_string(stored_toml, source);
+  } catch (const io::ConfigError& e) {
+    return std::string(" that this build cannot read (") + e.what() + ")";
+  }
+  const std::vector<std::string> diff = state_differences(stored, c, what);
+  if (diff.empty()) return "";
+  std::string keys;
+  for (std::size_t k = 0; k < diff.size() && k < 5; ++k) keys += (k ? ", " : "") + diff[k];
+  if (diff.size() > 5) keys += ", ...";
+  return " (differs in " + keys + ")";
+}
+
 }  // namespace shz::run

@@ -24,5 +24,12 @@ std::string state_hash(const SimConfig& c, SavedState what);
 // The dotted keys in which the saved states of a and b differ (those keys
 // reset alike): empty exactly when their state_hash agree.
 std::vector<std::string> state_differences(const SimConfig& a, const SimConfig& b, SavedState what);
+// A saved state's stored resolved config (TOML) against c, re-read with
+// today's schema so that keys added since take their defaults on both
+// sides: "" when they agree, else why not, to follow "... under another
+// configuration": " (differs in k1, k2, ...)" (at most five keys named) or
+// " that this build cannot read (...)".
+std::string stored_config_mismatch(const std::string& stored_toml, const std::string& source, const SimConfig& c,
+                                   SavedState what);
 
 }  // namespace shz::run

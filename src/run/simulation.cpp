@@ -109,18 +109,9 @@ class Driver {
     if (s.config_hash == state_hash(m_.config, SavedState::Checkpoint)) return;
     const std::string refuse = "checkpoint was written under a different configuration";
     if (s.config_toml.empty()) throw std::runtime_error(refuse);
-    SimConfig stored;
-    try {
-      stored = io::load_config_string(s.config_toml, "the checkpoint's config");
-    } catch (const io::ConfigError& e) {
-      throw std::runtime_error(refuse + " that this build cannot read (" + e.what() + ")");
-    }
-    const std::vector<std::string> diff = state_differences(stored, m_.config, SavedState::Checkpoint);
-    if (diff.empty()) return;
-    std::string keys;
-    for (std::size_t k = 0; k < diff.size() && k < 5; ++k) keys += (k ? ", " : "") + diff[k];
-    if (diff.size() > 5) keys += ", ...";
-    throw std::runtime_error(refuse + " (differs in " + keys + ")");
+    const std::string why =
+        stored_config_mismatch(s.config_toml, "the checkpoint's config", m_.config, SavedState::Checkpoint);
+    if (!why.empty()) throw std::runtime_error(refuse + why);
   }
 
   // Loads the newest readable checkpoint; returns false if none.
