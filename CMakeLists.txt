@@ -163,7 +163,7 @@ if(MPI_CXX_FOUND AND NOT SHZ_SANITIZE)
   foreach(np 2 3 4)
     add_test(NAME parallel.mpi_domain_${np}
              COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-                     OMPI_MCA_mpi_yield_when_idle=1
+                     OMPI_MCA_mpi_yield_when_idle=1 OMP_NUM_THREADS=1
                      ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np ${np} $<TARGET_FILE:mpi_domain_check>)
     set_tests_properties(parallel.mpi_domain_${np} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()

@@ -13,6 +13,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cli/commands.hpp"
 #include "engine/engine.hpp"
@@ -137,7 +140,7 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "shearzone bench: " << m.counts.A << " A + " << m.counts.B << " B particles, dt = " << m.dt
               << " s; " << (o.state.empty() || !fs::exists(o.state) ? "preparing the bed (untimed)..." : "loading the bed from " + o.state) << "\n";
   bool loaded = false;
-  const run::PreparedBed bed = obtain_bed(m, o, loaded);
+  run::PreparedBed bed = obtain_bed(m, o, loaded);
   // A cached bed is reused whatever code prepared it (it is what makes
   // timings of two commits comparable); but its settling, and so the digests
   // after shearing, are that code's. (--json: bed.prepared_by.)
@@ -173,6 +176,7 @@ int run_bench(const BenchOptions& o) {
     e.restore(bed.state);
     e.profile().adopt_trial(trial);
   }
+  bed.state = DataBundle{};  // the engine holds the bed now: the memory below is the run's
   // The bed's own digest, before the timed steps: tells apart, between two
   // machines whose runs end on different digests, whether the beds differ.
   const std::string bed_digest = e.digest();
@@ -182,9 +186,10 @@ int run_bench(const BenchOptions& o) {
   e.profile().reset_phases();
   // Progress in chunks: the per-chunk overhead is one call, the ETA is what a
   // long benchmark needs. 200 steps by default, as `shearzone run` polls
-  // (kMaxChunk in run/simulation.cpp): the last step of each run() stores
-  // every pair's results (and on ranks gathers the whole cell), so the
-  // benchmark does that as often as a real run does; --chunk measures it.
+  // (kMaxChunk in run/simulation.cpp): the last step of each call stores
+  // every pair's results, as often as a real run does. On ranks the cell
+  // stays distributed, as in a run between its outputs; one whole-cell
+  // gather to rank 0 (an output's) is timed after the steps.
   const bool tty = talk && isatty(fileno(stderr));
   io::ProgressOptions po;
   po.quantity = "step";
@@ -194,7 +199,7 @@ int run_bench(const BenchOptions& o) {
   const double c0 = io::process_cpu_seconds_now(), t0 = io::wall_seconds_now();
   for (long done = 0; done < o.steps;) {
     const long k = std::min(chunk, o.steps - done);
-    e.run(k);
+    e.run_distributed(k);
     done += k;
     progress.update(static_cast<double>(done));
   }
@@ -202,8 +207,26 @@ int run_bench(const BenchOptions& o) {
   const double seconds = parallel::max_all(io::wall_seconds_now() - t0);
   const double cpu = parallel::sum_all(io::process_cpu_seconds_now() - c0);
   progress.finish();
+  // The timed steps' traffic (the collects below are an output's, not a step's).
   const parallel::TrafficSummary traffic = parallel::TrafficSummary::over_ranks(
       domain ? parallel::TrafficCounters::of(*domain).since(traffic0) : parallel::TrafficCounters{});
+  // Memory while distributed: every rank's part (engine and domain arrays,
+  // and the process's resident memory now), summed over the ranks.
+  const double engine_bytes =
+      parallel::sum_all(static_cast<double>(e.memory_bytes() + (domain ? domain->bytes() : 0)));
+#ifdef __GLIBC__
+  malloc_trim(0);  // freed pages back to the system: the resident memory is what the run holds
+#endif
+  const double rss_now = parallel::sum_all(io::rss_bytes());
+  const double rss_now_rank_max = parallel::max_all(io::rss_bytes());
+  double gather_seconds = 0;
+  if (domain) {
+    parallel::barrier();
+    const double g0 = io::wall_seconds_now();
+    e.collect(Engine::Collect::Root);
+    gather_seconds = parallel::max_all(io::wall_seconds_now() - g0);
+  }
+  e.collect(Engine::Collect::All);  // the stats and the digest below read the whole cell
   const PhaseTimes ph = e.profile().phases();
   const double walls = o.steps > 0 ? e.wall_seconds_per_step(o.wall_reps) : 0.0;
   const PairCounts pc = count_pairs(e);
@@ -218,7 +241,6 @@ int run_bench(const BenchOptions& o) {
   const double s_integ = (ph.drift + ph.particles) * per - s_walls;
   const double s_step = seconds * per;
   const double s_other = std::max(0.0, s_step - ph.total() * per);
-  const double engine_bytes = static_cast<double>(e.memory_bytes());
   // Every rank's peak: the memory per particle of the whole run.
   const double rss = parallel::sum_all(io::peak_rss_bytes());
   const double rss_rank_max = parallel::max_all(io::peak_rss_bytes());
@@ -265,6 +287,8 @@ int run_bench(const BenchOptions& o) {
       {"engine_bytes_per_particle", n > 0 ? engine_bytes / n : 0.0},
       {"peak_rss_bytes_per_particle", n > 0 ? rss / n : 0.0},
       {"peak_rss_bytes_largest_rank", rss_rank_max},
+      {"rss_bytes_per_particle", n > 0 ? rss_now / n : 0.0},
+      {"rss_bytes_largest_rank", rss_now_rank_max},
       {"digest", e.digest()},
       {"source_version", io::source_version()},
       {"bed", {{"loaded_from_state", loaded}, {"digest", bed_digest}, {"prepared_by", bed.prepared_by}, {"settle_steps", bed.settle_steps}, {"settle_time", bed.settle_time},
@@ -279,6 +303,7 @@ int run_bench(const BenchOptions& o) {
     j["bytes_sent_per_step_and_rank"] = {
         {"ghost_exchange", mm(traffic.halo)}, {"rebuilds", mm(traffic.rebuilds)}, {"whole_cell_gathers", mm(traffic.gathers)}};
     j["ghosts_per_rank"] = mm(traffic.ghosts);
+    j["gather_to_root_seconds"] = gather_seconds;
   }
   if (!root) return 0;
   if (o.json) {
@@ -318,10 +343,11 @@ int run_bench(const BenchOptions& o) {
             << st.contacts - pc.touching << " wall contacts)\n"
             << "rebuilds: " << rebuilds << " (" << (rebuilds > 0 ? static_cast<double>(o.steps) / rebuilds : 0.0)
             << " steps each)\n"
-            << "memory: engine " << (n > 0 ? engine_bytes / n : 0.0) << " bytes/particle, peak RSS "
-            << (n > 0 ? rss / n : 0.0) << " bytes/particle"
-            << (ranks > 1 ? " (every rank's; engine: rank 0's, which holds the whole cell between runs)" : "") << "\n"
-            << (ranks > 1 ? "ranks: " + traffic.describe() + "\n" : std::string())
+            << "memory: engine " << (n > 0 ? engine_bytes / n : 0.0) << " bytes/particle, RSS after the steps "
+            << (n > 0 ? rss_now / n : 0.0) << ", peak RSS " << (n > 0 ? rss / n : 0.0) << " bytes/particle"
+            << (ranks > 1 ? " (every rank's, summed)" : "") << "\n"
+            << (ranks > 1 ? "ranks: " + traffic.describe() + "; one whole-cell gather to rank 0 " + ms(gather_seconds) + "\n"
+                          : std::string())
             << "digest: " << e.digest() << "\n"
             << io::omp_wait_summary() << ", load average " << load0 << " -> " << load1
             << " on " << omp_get_num_procs() << " cores"

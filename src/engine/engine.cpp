@@ -85,13 +85,58 @@ void Engine::run_steps(long n) {
     return;
   }
   if (n <= 0) return;
-  domain_->scatter(st_, walls_.count());
-  particles_replaced();
+  run_ranked(n);
+  collect(Collect::All);
+}
+
+void Engine::run_distributed(long n) {
+  if (!ranked()) {
+    run_steps(n);
+    return;
+  }
+  if (n > 0) run_ranked(n);
+}
+
+void Engine::run_ranked(long n) {
+  resume_part();
+  if (!spread_) {
+    domain_->scatter(st_, walls_.count());
+    particles_replaced();
+    spread_ = true;
+  }
   // Every step whole (no drift fused into the particle loop): the ghosts'
   // new x, v, w arrive between the drift and the forces.
   for (long k = 0; k < n; ++k) advance_ranked(k + 1 == n);
-  domain_->gather(st_, walls_.count());
-  particles_replaced();
+}
+
+void Engine::collect(Collect where) {
+  if (!ranked() || !spread_) return;
+  if (where == Collect::All) {
+    resume_part();
+    domain_->gather(st_, walls_.count());
+    spread_ = false;
+    particles_replaced();
+    return;
+  }
+  if (local_) return;  // rank 0 holds the whole view already
+  EngineState whole;
+  domain_->gather_to_root(st_, walls_.count(), whole);
+  if (!domain_->is_root()) return;
+  local_ = std::make_unique<EngineState>(std::move(st_));
+  st_ = std::move(whole);
+}
+
+void Engine::resume_part() {
+  if (!local_) return;
+  // The driver's control between runs (set_glued_omega) applies to the part.
+  local_->glued_omega = st_.glued_omega;
+  st_ = std::move(*local_);
+  local_.reset();
+}
+
+void Engine::require_whole_everywhere(const char* what) const {
+  if (spread_)
+    throw std::logic_error(std::string("engine: ") + what + " while the cell is distributed over the ranks; collect(All) first");
 }
 
 void Engine::particles_replaced() {
@@ -522,6 +567,7 @@ double Engine::wall_seconds_per_step(int reps) const {
 
 std::size_t Engine::memory_bytes() const {
   std::size_t b = state_bytes(st_) + wall_touch_.capacity() + own_.bytes();
+  if (local_) b += state_bytes(*local_);
   for (const ThreadScratch& s : scratch_)
     for (const WallContacts& c : s.walls) b += c.bytes();
   return b;
@@ -530,6 +576,8 @@ std::size_t Engine::memory_bytes() const {
 void Engine::restore(const DataBundle& b) {
   profile_.restart_trial();  // other particles, another memory order
   restore_state(b, st_, walls_, cfg_.damping, cfg_.dt);
+  spread_ = false;  // the whole cell on this process; the next ranked run scatters it
+  local_.reset();
   particles_replaced();
 }
 

@@ -60,10 +60,20 @@ class Engine {
   void run(long n) { run_steps(n); }
 
   // The cell split over MPI ranks (engine/rank_domain.hpp; null or one rank:
-  // this process alone). Between runs the engine holds the whole cell on
-  // every rank; run(n) scatters it over the ranks and gathers it back.
+  // this process alone). run(n) scatters the whole cell over the ranks and
+  // gathers it back on every rank. run_distributed(n) leaves each rank with
+  // its part (owned particles, ghosts, their pairs): until collect(), the
+  // accessors below see that part, not the cell. collect(Root) builds the
+  // whole cell on rank 0 only, for reading (the next run goes on from every
+  // rank's part, no message); collect(All) on every rank, which may then
+  // change it (particles_mut). Without ranks both are run(n) and no-ops.
+  enum class Collect { Root, All };
+  void run_distributed(long n);
+  void collect(Collect where);
   void set_rank_domain(std::shared_ptr<RankDomain> d) { domain_ = std::move(d); }
   bool ranked() const { return domain_ && domain_->ranks() > 1; }
+  // Whether this process's accessors see the whole cell (always without ranks).
+  bool whole_here() const { return !spread_ || local_ != nullptr; }
 
   // Driver controls.
   WallSet& walls() { return walls_; }
@@ -72,8 +82,15 @@ class Engine {
   double glued_omega() const { return st_.glued_omega; }
   void set_damping(double d) { cfg_.damping = d; }
   // Changes to particles (e.g. gluing) must be followed by invalidate().
-  Particles& particles_mut() { return st_.p; }
-  void invalidate() { st_.need_rebuild = true; }
+  // Not while the cell is distributed (throws std::logic_error): collect(All).
+  Particles& particles_mut() {
+    require_whole_everywhere("particles_mut");
+    return st_.p;
+  }
+  void invalidate() {
+    require_whole_everywhere("invalidate");
+    st_.need_rebuild = true;
+  }
 
   const Particles& particles() const { return st_.p; }
   const PairList& pairs() const { return st_.pairs; }
@@ -128,6 +145,11 @@ class Engine {
   };
 
   void run_steps(long n);
+  // run_distributed's steps: every rank continues on its part.
+  void run_ranked(long n);
+  // Back from collect(Root) on rank 0: its part replaces the whole view.
+  void resume_part();
+  void require_whole_everywhere(const char* what) const;
   void advance(bool store_pair_results, bool drift_next);
   // One step on this rank's owned particles and ghosts (ranked()): drift,
   // ghosts from their owners, the rebuild decided over all ranks, forces.
@@ -175,6 +197,10 @@ class Engine {
   // next advance() starts at its forces.
   bool drifted_ = false;
   std::shared_ptr<RankDomain> domain_;
+  // Ranked: st_ holds this rank's part (after run_distributed), or, on rank
+  // 0 after collect(Root), the whole cell while local_ keeps its part.
+  bool spread_ = false;
+  std::unique_ptr<EngineState> local_;
 };
 
 // Calls f(i, j, force_on_i, a_point, b_point) for every touching pair (j = index

@@ -11,6 +11,15 @@ void apply(std::vector<T>& a, const std::vector<std::int32_t>& order, std::vecto
 }
 }  // namespace
 
+void Particles::reserve(std::size_t n) {
+  id.reserve(n);
+  species.reserve(n);
+  motion.reserve(n);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) a->reserve(n);
+  for (auto* a : {&x, &v, &w, &f, &t}) a->reserve(n);
+  for (auto& h : wall_history) h.reserve(n);
+}
+
 void Particles::permute(const std::vector<std::int32_t>& order) {
   std::vector<std::int64_t> ti; apply(id, order, ti);
   std::vector<std::int32_t> ts; apply(species, order, ts);

@@ -44,6 +44,10 @@ struct Particles {
     for (auto& h : wall_history) h.push_back({});
   }
 
+  // Room for n particles in every array (a set built particle by particle
+  // holds no more than it needs).
+  void reserve(std::size_t n);
+
   // Reorder every array by `order` (new index k takes old index order[k]).
   void permute(const std::vector<std::int32_t>& order);
 };

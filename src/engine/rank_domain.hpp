@@ -3,12 +3,12 @@
 // calls no MPI: src/parallel/ implements this interface (sector_domain.hpp)
 // and the driver hands it to Engine::set_rank_domain.
 //
-// Between runs every rank's engine holds the whole cell, in the one-process
-// order (so the driver, its outputs and checkpoints see what one process
-// sees). run(n) scatters it: each rank keeps the particles it owns and its
-// ghosts (the particles its owned ones can pair with), as a subsequence of
-// the one-process order, and the pairs touching an owned particle; at the
-// end of run(n) gather() puts the whole cell back together on every rank.
+// A run scatters the whole cell (one-process order) over the ranks: each
+// rank keeps the particles it owns and its ghosts (the particles its owned
+// ones can pair with), as a subsequence of the one-process order, and the
+// pairs touching an owned particle. gather() puts the whole cell back
+// together on every rank, gather_to_root() on rank 0 alone while every rank
+// keeps its part (Engine::run_distributed and collect, docs/mpi.md).
 // Keeping the one-process order, and binning on the whole cell's grid, makes
 // every owned particle's pairs come out in the one-process order, so its
 // force sums are the same bits (docs/mpi.md, "Why the same bits").
@@ -40,6 +40,10 @@ class RankDomain {
   // This rank's owned particles and the pairs they list -> the whole state,
   // in the one-process order, on every rank.
   virtual void gather(EngineState& s, int n_walls) = 0;
+  // The same whole state built on rank 0 only (into `whole`; elsewhere
+  // untouched); every rank keeps `local`, its part, as it was.
+  virtual void gather_to_root(const EngineState& local, int n_walls, EngineState& whole) = 0;
+  virtual bool is_root() const = 0;
   // Every ghost's x, v, w from its owner (neighbour messages).
   virtual void exchange_ghosts(Particles& p) = 0;
   virtual double max_all(double v) = 0;

@@ -30,13 +30,19 @@ inline double load_average() {
   return l;
 }
 
-// Peak resident memory of the process (VmHWM) in bytes; 0 if unknown.
-inline double peak_rss_bytes() {
+// A line "KEY: n kB" of /proc/self/status in bytes; 0 if unknown.
+inline double proc_status_bytes(const char* key) {
   std::ifstream f("/proc/self/status");
   std::string line;
+  const std::string k = std::string(key) + ":";
   while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+    if (line.rfind(k, 0) == 0) return 1024.0 * std::stod(line.substr(k.size()));
   return 0;
 }
+
+// Peak resident memory of the process (VmHWM) in bytes; 0 if unknown.
+inline double peak_rss_bytes() { return proc_status_bytes("VmHWM"); }
+// Resident memory now (VmRSS) in bytes; 0 if unknown.
+inline double rss_bytes() { return proc_status_bytes("VmRSS"); }
 
 }  // namespace shz::io

@@ -84,4 +84,13 @@ long RankHalo::ghosts() const {
   return n;
 }
 
+std::size_t RankHalo::bytes() const {
+  std::size_t b = peers_.capacity() * sizeof(int);
+  for (const auto* lists : {&exports_, &imports_})
+    for (const auto& v : *lists) b += v.capacity() * sizeof(std::int32_t);
+  for (const auto* bufs : {&send_, &recv_})
+    for (const auto& v : *bufs) b += v.capacity();
+  return b;
+}
+
 }  // namespace shz::parallel

@@ -30,6 +30,7 @@ class RankHalo {
   // Bytes this rank sent in exchanges, and how many exchanges (per step: one).
   long long bytes_sent() const { return bytes_sent_; }
   long exchanges() const { return exchanges_; }
+  std::size_t bytes() const;  // heap held: index lists and message buffers
 
  private:
   std::vector<int> peers_;                          // ascending

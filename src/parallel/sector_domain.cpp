@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdexcept>
 #include <unordered_map>
 
@@ -69,6 +72,27 @@ std::int64_t get_particle(In& in, Particles& p) {
   p.t.push_back(in.get<Vec3>());
   for (auto& h : p.wall_history) h.push_back(in.get<Vec3>());
   return g;
+}
+// get_particle into place: the record's global index g is its index in w
+// (sized `total`); returns it.
+std::size_t get_particle_at(In& in, Particles& w, std::size_t total) {
+  const auto g = in.get<std::int64_t>();
+  if (g < 0 || static_cast<std::size_t>(g) >= total) throw std::logic_error("rank gather: global index out of range");
+  const auto i = static_cast<std::size_t>(g);
+  w.id[i] = in.get<std::int64_t>();
+  w.species[i] = in.get<std::int32_t>();
+  w.motion[i] = in.get<std::uint8_t>();
+  w.radius[i] = in.get<double>();
+  w.mass[i] = in.get<double>();
+  w.inv_mass[i] = in.get<double>();
+  w.inv_inertia[i] = in.get<double>();
+  w.x[i] = in.get<Vec3>();
+  w.v[i] = in.get<Vec3>();
+  w.w[i] = in.get<Vec3>();
+  w.f[i] = in.get<Vec3>();
+  w.t[i] = in.get<Vec3>();
+  for (auto& h : w.wall_history) h[i] = in.get<Vec3>();
+  return i;
 }
 void append(Particles& d, const Particles& s, std::size_t i) {
   d.id.push_back(s.id[i]);
@@ -163,6 +187,7 @@ void SectorDomain::scatter(EngineState& s, int n_walls) {
   const std::vector<std::int32_t> local = local_subset(s, own);
   EngineState loc;
   Particles& p = loc.p;
+  p.reserve(local.size());
   for (std::int32_t i : local) append(p, w, static_cast<std::size_t>(i));
   if (s.x_ref.size() == n) loc.x_ref = pick(s.x_ref, local);
   if (s.disk_torque.size() == n) loc.disk_torque = pick(s.disk_torque, local);
@@ -200,9 +225,14 @@ void SectorDomain::scatter(EngineState& s, int n_walls) {
   }
   halo_.build(gidx_, ghosts, owner, regions_.ranks());
   s = std::move(loc);
+#ifdef __GLIBC__
+  // The whole cell's arrays are free now: their pages go back to the system,
+  // so that a rank's resident memory is its part's (docs/mpi.md, "Memory").
+  malloc_trim(0);
+#endif
 }
 
-void SectorDomain::gather(EngineState& s, int n_walls) {
+std::vector<char> SectorDomain::pack_owned(const EngineState& s, int n_walls) const {
   const Particles& p = s.p;
   const std::size_t n = p.size();
   if (s.x_ref.size() != n || s.disk_torque.size() != n)
@@ -232,8 +262,10 @@ void SectorDomain::gather(EngineState& s, int n_walls) {
     o.put(pl.nxf[q]);
     o.put(pl.overlap[q]);
   }
-  gather_bytes_ += static_cast<long long>(o.b.size());
-  const auto all = all_gather(o.b);
+  return std::move(o.b);
+}
+
+EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, const EngineState& scalars, int n_walls) {
   std::size_t total = 0;
   for (const auto& b : all) {
     In in(b);
@@ -257,28 +289,11 @@ void SectorDomain::gather(EngineState& s, int n_walls) {
     double overlap;
   };
   std::vector<Pair> pairs;
-  Particles one;
   for (const auto& b : all) {
     In in(b);
     const long cnt = in.get<long>();
     for (long k = 0; k < cnt; ++k) {
-      one = Particles{};
-      const std::int64_t g = get_particle(in, one);
-      if (g < 0 || static_cast<std::size_t>(g) >= total) throw std::logic_error("rank gather: global index out of range");
-      const auto i = static_cast<std::size_t>(g);
-      w.id[i] = one.id[0];
-      w.species[i] = one.species[0];
-      w.motion[i] = one.motion[0];
-      w.radius[i] = one.radius[0];
-      w.mass[i] = one.mass[0];
-      w.inv_mass[i] = one.inv_mass[0];
-      w.inv_inertia[i] = one.inv_inertia[0];
-      w.x[i] = one.x[0];
-      w.v[i] = one.v[0];
-      w.w[i] = one.w[0];
-      w.f[i] = one.f[0];
-      w.t[i] = one.t[0];
-      for (std::size_t h = 0; h < w.wall_history.size(); ++h) w.wall_history[h][i] = one.wall_history[h][0];
+      const std::size_t i = get_particle_at(in, w, total);
       whole.x_ref[i] = in.get<Vec3>();
       whole.disk_torque[i] = in.get<double>();
       for (int wi = 0; wi < n_walls; ++wi) whole.wall_force[wi][i] = in.get<Vec3>();
@@ -293,31 +308,57 @@ void SectorDomain::gather(EngineState& s, int n_walls) {
       q.nxf = in.get<Vec3>();
       q.overlap = in.get<double>();
       q.gen = q.image != 0 ? q.a : std::min(q.a, q.b);  // PairList::generator_of, on global indices
+      if (q.gen < 0 || static_cast<std::size_t>(q.gen) >= total) throw std::logic_error("rank gather: pair out of range");
       pairs.push_back(q);
     }
   }
   // The one-process list: by generator, each generator's pairs (all from
-  // its owner) in that rank's order.
-  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& u, const Pair& v) { return u.gen < v.gen; });
+  // its owner) in that rank's order: a stable counting sort by generator.
+  std::vector<std::size_t> at(total + 1, 0);
+  for (const Pair& q : pairs) ++at[static_cast<std::size_t>(q.gen) + 1];
+  for (std::size_t i = 0; i < total; ++i) at[i + 1] += at[i];
   PairList& wl = whole.pairs;
+  const std::size_t np = pairs.size();
+  wl.a.resize(np);
+  wl.b.resize(np);
+  wl.image.resize(np);
+  wl.history.resize(np);
+  wl.force.resize(np);
+  wl.nxf.resize(np);
+  wl.overlap.resize(np);
   for (const Pair& q : pairs) {
-    wl.a.push_back(static_cast<std::int32_t>(q.a));
-    wl.b.push_back(static_cast<std::int32_t>(q.b));
-    wl.image.push_back(q.image);
-    wl.history.push_back(q.h);
-    wl.force.push_back(q.f);
-    wl.nxf.push_back(q.nxf);
-    wl.overlap.push_back(q.overlap);
+    const std::size_t k = at[static_cast<std::size_t>(q.gen)]++;
+    wl.a[k] = static_cast<std::int32_t>(q.a);
+    wl.b[k] = static_cast<std::int32_t>(q.b);
+    wl.image[k] = q.image;
+    wl.history[k] = q.h;
+    wl.force[k] = q.f;
+    wl.nxf[k] = q.nxf;
+    wl.overlap[k] = q.overlap;
   }
-  whole.glued_omega = s.glued_omega;
-  whole.time = s.time;
-  whole.steps = s.steps;
-  whole.rebuilds = s.rebuilds;
-  whole.need_rebuild = s.need_rebuild;
-  whole.have_forces = s.have_forces;
+  whole.glued_omega = scalars.glued_omega;
+  whole.time = scalars.time;
+  whole.steps = scalars.steps;
+  whole.rebuilds = scalars.rebuilds;
+  whole.need_rebuild = scalars.need_rebuild;
+  whole.have_forces = scalars.have_forces;
+  return whole;
+}
+
+void SectorDomain::gather(EngineState& s, int n_walls) {
+  const std::vector<char> mine = pack_owned(s, n_walls);
+  gather_bytes_ += static_cast<long long>(mine.size());
+  EngineState whole = assemble(all_gather(mine), s, n_walls);
   gidx_.clear();
   owned_.clear();
   s = std::move(whole);
+}
+
+void SectorDomain::gather_to_root(const EngineState& local, int n_walls, EngineState& whole) {
+  const std::vector<char> mine = pack_owned(local, n_walls);
+  gather_bytes_ += static_cast<long long>(mine.size());
+  const auto all = parallel::gather_to_root(mine);
+  if (rank_ == 0) whole = assemble(all, local, n_walls);
 }
 
 void SectorDomain::rebalance(const Particles& p) {
@@ -439,7 +480,7 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
       keys.put(g[i]);
     }
     rebuild_bytes_ += static_cast<long long>(keys.b.size());
-    const auto all = gather_to_root(keys.b);
+    const auto all = parallel::gather_to_root(keys.b);
     std::vector<std::vector<char>> reply;
     if (rank_ == 0) {
       struct Key {
@@ -505,8 +546,11 @@ void SectorDomain::redistribute(Particles& p, std::vector<KeptSpring>& springs, 
   for (std::size_t i = 0; i < gg.size(); ++i) order.push_back({gg[i], -static_cast<std::int32_t>(i) - 1});
   std::sort(order.begin(), order.end(), [](const Entry& u, const Entry& v) { return u.g < v.g; });
   Particles out;
+  out.reserve(order.size());
   gidx_.clear();
   owned_.clear();
+  gidx_.reserve(order.size());
+  owned_.reserve(order.size());
   std::vector<std::int32_t> ghost_local;
   std::vector<int> ghost_owner;
   for (std::size_t k = 0; k < order.size(); ++k) {

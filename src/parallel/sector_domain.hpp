@@ -30,6 +30,8 @@ class SectorDomain final : public RankDomain {
   int ranks() const override { return regions_.ranks(); }
   void scatter(EngineState& s, int n_walls) override;
   void gather(EngineState& s, int n_walls) override;
+  void gather_to_root(const EngineState& local, int n_walls, EngineState& whole) override;
+  bool is_root() const override { return rank_ == 0; }
   void exchange_ghosts(Particles& p) override { halo_.exchange(p); }
   double max_all(double v) override;
   void redistribute(Particles& p, std::vector<KeptSpring>& springs, bool resort, double cell) override;
@@ -53,6 +55,10 @@ class SectorDomain final : public RankDomain {
   // re-sort keys, ghosts, halo requests) and in the whole-cell gathers.
   long long rebuild_bytes() const { return rebuild_bytes_; }
   long long gather_bytes() const { return gather_bytes_; }
+  // Heap held by the domain (global indices, ownership, halo) on this rank.
+  std::size_t bytes() const {
+    return gidx_.capacity() * sizeof(std::int64_t) + owned_.capacity() + counts_.capacity() * sizeof(long) + halo_.bytes();
+  }
   // The local subset scatter() takes of a whole state, without messages:
   // the owned particles, and the partners of their pairs (the list may be
   // a rebuild old: the owned particles' partners, wherever they moved).
@@ -65,6 +71,10 @@ class SectorDomain final : public RankDomain {
  private:
   // At a rebuild, before migration: the counts' check and the rebalance.
   void rebalance(const Particles& p);
+  // gather's halves: this rank's owned particles and the pairs they list as
+  // one message; every rank's messages as the whole state.
+  std::vector<char> pack_owned(const EngineState& s, int n_walls) const;
+  static EngineState assemble(const std::vector<std::vector<char>>& all, const EngineState& scalars, int n_walls);
 
   Wedge wedge_;
   RankRegions regions_;

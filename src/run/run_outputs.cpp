@@ -114,12 +114,17 @@ long RunOutputs::steps_to_next_sample(long shear_step) const {
   return next;
 }
 
+bool RunOutputs::wants_sample(double lambda) const {
+  if (!cg_) return false;
+  return sample_due(m_.config.analysis, cg_->samples(), lambda) || (blocks_ && blocks_->due(lambda)) ||
+         (evolution_ && evolution_->due(lambda));
+}
+
 void RunOutputs::maybe_sample(const Engine& e, long, double lambda) {
-  if (!cg_) return;
+  if (!wants_sample(lambda)) return;
   const bool main = sample_due(m_.config.analysis, cg_->samples(), lambda);
   const bool block = blocks_ && blocks_->due(lambda);
   const bool evo = evolution_ && evolution_->due(lambda);
-  if (!main && !block && !evo) return;
   const Snapshot snap = make_snapshot(e, lambda);
   if (main) {
     const long k = m_.config.output.sample_snapshot_every;

@@ -40,6 +40,8 @@ class RunOutputs {
   // Coarse-graining samples, at fixed shear-phase step numbers.
   long steps_to_next_sample(long shear_step) const;
   void maybe_sample(const Engine& e, long shear_step, double lambda);
+  // Whether maybe_sample at `lambda` takes a sample (reads the particles).
+  bool wants_sample(double lambda) const;
   void merge_results(const nlohmann::json& patch);
   // The run ends on a snapshot of its last state: finish writes it (whole)
   // unless the last one listed is of that time already.

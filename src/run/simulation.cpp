@@ -192,17 +192,37 @@ class Driver {
       }
       chunk = parallel::root_value(chunk);  // the samples' schedule lives on rank 0
       const double t0 = io::wall_seconds_now();
-      if (chunk > 0) engine_->run(chunk);
+      if (chunk > 0) engine_->run_distributed(chunk);
       const double t1 = io::wall_seconds_now();
       if (st_.phase == kShear) st_.shear_wall_seconds += t1 - t0;
       const long now = engine_->steps() - phase_start;
+      // Every rank stops at the same step: a signal to any (mpirun forwards
+      // it to all) stops them all; rank 0's clock times the checkpoints.
+      const bool interrupted = parallel::any_rank(io::SignalGuard::count() > 0);
+      const bool interval_due =
+          parallel::root_says(io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s);
+      // On ranks the cell stays distributed between chunks; it is gathered
+      // only where this step's outputs or checks read it (docs/mpi.md).
+      {
+        bool read = interrupted || interval_due;
+        if (st_.phase == kSettle) {
+          read = read || now % n_check == 0 || (n_settle_snap > 0 && now % n_settle_snap == 0);
+        } else {
+          read = read || now % n_ts == 0 || (n_snap > 0 && now % n_snap == 0) || now >= m_.shear_steps() ||
+                 parallel::root_says(writer_ && out_.wants_sample(lambda_at(now)));
+        }
+        if (read) engine_->collect(Engine::Collect::Root);
+      }
 
       if (st_.phase == kSettle) {
         if (n_settle_snap > 0 && now % n_settle_snap == 0) snapshot(0.0);
         if (now % n_check == 0) {
           if (!healthy()) return kExitFailure;
           if (writer_) out_.timeseries_row(*engine_, 0.0);
-          const SettleCheck check = check_settling(*engine_, m_, m_.config.prepare.settle_energy);
+          SettleCheck check = check_settling(*engine_, m_, m_.config.prepare.settle_energy);
+          // Rank 0 holds the cell; the other ranks follow its answer.
+          check.settled = parallel::root_says(check.settled);
+          check.timed_out = parallel::root_says(check.timed_out);
           const double t = engine_->time();
           std::ostringstream ex;
           ex.precision(2);
@@ -238,9 +258,7 @@ class Driver {
           return kExitOk;
         }
       }
-      // Every rank stops at the same step: a signal to any (mpirun forwards
-      // it to all) stops them all.
-      if (parallel::any_rank(io::SignalGuard::count() > 0)) {
+      if (interrupted) {
         if (progress) progress->finish("interrupted");
         checkpoint("interrupted");
         if (writer_) {
@@ -252,8 +270,7 @@ class Driver {
         log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
         return kExitInterrupted;
       }
-      if (parallel::root_says(io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s))
-        checkpoint("interval");
+      if (interval_due) checkpoint("interval");
     }
     finish_run();
     return kExitOk;
@@ -261,9 +278,10 @@ class Driver {
 
  private:
   double lambda_at(long shear_step) const { return std::abs(m_.omega) * m_.dt * static_cast<double>(shear_step); }
-  // With several ranks, every rank runs the driver on the whole cell
-  // (engine/rank_domain.hpp) and takes the same decisions; rank 0 alone
-  // writes and prints (docs/mpi.md).
+  // With several ranks, every rank runs the driver and takes the same
+  // decisions; between chunks each holds its part of the cell, rank 0 the
+  // whole where the outputs read it (Engine::collect); rank 0 alone writes
+  // and prints (docs/mpi.md).
   void attach_ranks() {
     if (parallel::size() == 1) return;
     ranks_ = std::make_shared<parallel::SectorDomain>(engine_->wedge());
@@ -293,11 +311,13 @@ class Driver {
   // then the .pvtu that lists them (docs/mpi.md). Collective on ranks.
   void snapshot(double lambda) {
     const int ranks = parallel::size();
-    const auto n = static_cast<long>(engine_->particles().size());
+    // The cell's count: rank 0 holds the whole cell here, the others their part.
+    const long n = parallel::root_value(static_cast<long>(engine_->particles().size()));
     if (ranks == 1 || n < m_.config.output.vtu_pieces_from) {
       if (writer_) out_.snapshot(*engine_, lambda);
       return;
     }
+    engine_->collect(Engine::Collect::All);  // every rank writes its slice
     const auto index = static_cast<std::size_t>(parallel::root_value(writer_ ? static_cast<long>(out_.next_snapshot_index()) : 0L));
     out_.snapshot_piece(*engine_, lambda, index, parallel::rank(), ranks);
     parallel::barrier();  // every piece is on disk (a rank that failed has ended the run)
@@ -322,7 +342,7 @@ class Driver {
     const double escape_r = m_.config.cell.outer_radius * 1.5;
     const double escape_z = 100.0 * m_.config.cell.outer_radius + 1.0;
     const HealthReport h = engine_->health(m_.config.run.max_overlap, escape_r, escape_z);
-    if (h.ok) return true;
+    if (parallel::root_says(h.ok)) return true;  // rank 0 holds the cell (collect)
     const std::string path = dir_.path("checkpoints/diagnostic.h5");
     if (writer_) try {
       dir_.ensure_subdir("checkpoints");
@@ -335,6 +355,7 @@ class Driver {
   }
 
   void finish_settling(double t) {
+    engine_->collect(Engine::Collect::All);  // every rank glues the same floor particles
     st_.settle_time = t;
     const ShearStart g = start_shearing(*engine_, m_);
     st_.filling_height = g.filling_height;

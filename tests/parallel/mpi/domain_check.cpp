@@ -11,6 +11,7 @@
 
 #include "../../engine/engine_fixtures.hpp"
 #include "engine/candidate_filter.hpp"
+#include "engine/engine.hpp"
 #include "engine/locality_order.hpp"
 #include "engine/pair_search.hpp"
 #include "parallel/communicator.hpp"
@@ -161,6 +162,43 @@ TEST(RankDomain, BandsAndARebalanceKeepTheOneProcessPairs) {
   for (std::size_t i = 0; i < d.global_index().size(); ++i) owned += d.owned(i);
   EXPECT_EQ(owned, d.counts()[static_cast<std::size_t>(rank)]);
   EXPECT_LE(parallel::RankRegions::imbalance(d.counts()), 1.02);
+}
+
+// Engine::run_distributed keeps every rank on its part between runs;
+// collect(Root) builds the whole cell on rank 0 alone, collect(All) on every
+// rank. Chunked so, with the collects between, the sheared gas (rebuilds
+// every ~100 steps: migrations) ends on the one-process run's digest, and
+// its whole state then is the one-process state.
+TEST(RankDomain, DistributedRunsCollectTheOneProcessCell) {
+  const int ranks = parallel::size();
+  const test::ShearedGas gas(400, 11);
+  Engine one = gas.engine();
+  one.run(400);
+  Engine e = gas.engine();
+  e.set_rank_domain(std::make_shared<parallel::SectorDomain>(e.wedge()));
+  e.run_distributed(200);
+  e.collect(Engine::Collect::Root);
+  EXPECT_EQ(e.whole_here(), parallel::is_root() || ranks == 1);
+  if (parallel::is_root()) {
+    EXPECT_EQ(e.particles().size(), gas.p.size());
+  }
+  if (ranks > 1) {
+    EXPECT_THROW(e.particles_mut(), std::logic_error) << "a distributed cell must not be changed";
+  }
+  e.run_distributed(70);
+  e.run_distributed(130);
+  EXPECT_GE(e.rebuilds(), 2);
+  e.collect(Engine::Collect::Root);
+  if (parallel::is_root()) {
+    EXPECT_EQ(e.digest(), one.digest());
+  }
+  e.collect(Engine::Collect::All);
+  EXPECT_TRUE(e.whole_here());
+  EXPECT_EQ(e.digest(), one.digest()) << "rank " << parallel::rank();
+  EXPECT_NO_THROW(e.particles_mut());
+  // Whole again: the same state as one process's, array by array.
+  EXPECT_EQ(e.particles().id, one.particles().id);
+  EXPECT_EQ(e.pairs().a, one.pairs().a);
 }
 
 }  // namespace
