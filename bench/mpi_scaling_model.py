@@ -14,10 +14,11 @@ Per step and rank it adds up
   reduce    2 latency log2 K (the max-displacement all-reduce of every step)
   rebuild   4 all-to-alls of K messages, once per rebuild
   re-sort   N keys sorted on rank 0 every sort_every rebuilds (serial)
-  gathers   (stage 1 only) the whole cell all-gathered to every rank after
-            every chunk, and its copy on every rank
-for two designs: "stage 1" (today's code: whole-cell gathers between chunks)
-and "decomposed" (the same without them: what a decomposed memory gives).
+  collects  (today only) the whole cell gathered to rank 0 where an output
+            reads it (every --collect-every steps): N x bytes into rank 0's
+            link, and rank 0's assembly of the N particles (serial)
+for two designs: "today" (the outputs read the whole cell on rank 0) and
+"reduced" (the same without the collects: outputs reduced over the ranks).
 Ghosts: a rank holds the particles within the band delta = 2 R_max + skin
 outside its region's internal faces (measured: 472-485 per rank on the
 anchor for 2-8 sectors, against 468 from this formula). The regions are
@@ -79,7 +80,7 @@ def peers_of(K, rings):
     return min(K - 1, 2 if rings == 1 else 8)
 
 
-def step_time(a, K, grid, stage1):
+def step_time(a, K, grid, today):
     N = a.particles
     tp, alpha, beta = a.ns_per_particle_step * 1e-9, a.latency, a.bandwidth
     if K == 1:
@@ -95,9 +96,9 @@ def step_time(a, K, grid, stage1):
         / (a.sort_every * spr),
         "gather": 0.0,
     }
-    if stage1:
+    if today:
         t["gather"] = (N * a.gather_bytes_per_particle * (K - 1) / K / beta
-                       + N * a.chunk_ns_per_particle * 1e-9) / a.chunk
+                       + N * a.collect_ns_per_particle * 1e-9) / a.collect_every
     return t
 
 
@@ -122,12 +123,15 @@ def main():
     ap.add_argument("--sort-every", type=float, default=20.0, help="rebuilds between re-sorts (run.sort_every)")
     ap.add_argument("--sort-ns-per-key", type=float, default=106.0,
                     help="std::sort of 1e6 (code, index) keys on this machine")
-    ap.add_argument("--chunk", type=float, default=200.0, help="steps between the driver's whole-cell gathers")
+    ap.add_argument("--collect-every", type=float, default=815.0,
+                    help="mean steps between the outputs that gather the cell to rank 0 (the paper's protocol, "
+                         "configs/study-protocol.toml: a timeseries row every 1 400 steps, evolution samples "
+                         "every 3 500, and 600 samples over the last fifth, one per 467 steps)")
     ap.add_argument("--gather-bytes-per-particle", type=float, default=700.0,
                     help="bytes per particle per gather (measured: bench on 2-8 ranks)")
-    ap.add_argument("--chunk-ns-per-particle", type=float, default=1300.0,
-                    help="a gather's and scatter's work on every rank, per particle of the cell (measured: "
-                         "bench --chunk 200 against 5000 on 2 ranks, hard anchor)")
+    ap.add_argument("--collect-ns-per-particle", type=float, default=2000.0,
+                    help="one gather to rank 0 per particle of the cell (measured: bench gather_to_root_seconds "
+                         "on 2 ranks, 1.7-3.4 us for the hard and soft anchors)")
     ap.add_argument("--latency", type=float, default=2e-6, help="s per message (assumed: InfiniBand-class)")
     ap.add_argument("--bandwidth", type=float, default=10e9, help="B/s per rank (assumed: 100 Gb/s-class)")
     ap.add_argument("--markdown", action="store_true")
@@ -140,7 +144,7 @@ def main():
     t1 = step_time(a, 1, None, False)["compute"]
     ks = [k for k in (1, 2, 4, 8, 16, 32, 64, 128, 256) if k <= a.max_ranks]
     head = ["K", "grid", "owned", "ghosts", "compute ms", "comm ms", "re-sort ms", "gathers ms",
-            "stage 1: speed-up", "eff.", "decomposed: speed-up", "eff."]
+            "today: speed-up", "eff.", "reduced: speed-up", "eff."]
     rows, limits = [], {}
     for K in ks:
         grid = (1, 1, 0.0) if K == 1 else best_grid(a, R, H, n, K)
@@ -150,7 +154,7 @@ def main():
         s1, dec = step_time(a, K, grid, True), step_time(a, K, grid, False)
         T1, T2 = sum(s1.values()), sum(dec.values())
         comm = dec["halo"] + dec["reduce"] + dec["rebuild"]
-        for name, T in (("stage 1", T1), ("decomposed", T2)):
+        for name, T in (("today", T1), ("reduced", T2)):
             if t1 / (K * T) < 0.5 and name not in limits:
                 limits[name] = K
         rows.append([str(K), "%d x %d" % grid[:2], "%.0f" % (a.particles / K), "%.0f" % grid[2],
@@ -167,7 +171,7 @@ def main():
         print("  ".join(h.rjust(w[i]) for i, h in enumerate(head)))
         for r in rows:
             print("  ".join(c.rjust(w[i]) for i, c in enumerate(r)))
-    for name in ("stage 1", "decomposed"):
+    for name in ("today", "reduced"):
         if name in limits:
             print("%s: parallel efficiency falls below 50 %% at K = %d" % (name, limits[name]))
         else:

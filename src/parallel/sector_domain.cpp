@@ -21,8 +21,9 @@ namespace {
 struct Out {
   std::vector<char> b;
   template <class T> void put(const T& v) {
-    const char* c = reinterpret_cast<const char*>(&v);
-    b.insert(b.end(), c, c + sizeof(T));
+    const std::size_t n = b.size();
+    b.resize(n + sizeof(T));  // amortised growth; cheaper than insert per field
+    std::memcpy(b.data() + n, &v, sizeof(T));
   }
 };
 struct In {
@@ -38,6 +39,9 @@ struct In {
     return v;
   }
 };
+
+// A pair's record in a gather: a, b, image, history, force, nxf, overlap.
+constexpr std::size_t kPairRecordBytes = 8 + 8 + 1 + 3 * sizeof(Vec3) + 8;
 
 // Everything Particles holds of particle i, after its global index.
 void put_particle(Out& o, const Particles& p, std::size_t i, std::int64_t g) {
@@ -242,6 +246,10 @@ std::vector<char> SectorDomain::pack_owned(const EngineState& s, int n_walls) co
   Out o;
   long m = 0;
   for (std::size_t i = 0; i < n; ++i) m += owned_[i];
+  // Room for every record: a particle's fields, its walls', and a pair's.
+  const std::size_t per_particle = 8 + 8 + 4 + 1 + 4 * 8 + 5 * sizeof(Vec3) + p.wall_history.size() * sizeof(Vec3) +
+                                   sizeof(Vec3) + 8 + static_cast<std::size_t>(n_walls) * sizeof(Vec3);
+  o.b.reserve(8 + static_cast<std::size_t>(m) * per_particle + s.pairs.size() * kPairRecordBytes);
   o.put(m);
   for (std::size_t i = 0; i < n; ++i) {
     if (!owned_[i]) continue;
@@ -282,13 +290,11 @@ EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, co
   whole.x_ref.resize(total);
   whole.disk_torque.resize(total);
   for (int wi = 0; wi < n_walls; ++wi) whole.wall_force[wi].resize(total);
-  struct Pair {
-    std::int64_t gen, a, b;
-    std::int8_t image;
-    Vec3 h, f, nxf;
-    double overlap;
-  };
-  std::vector<Pair> pairs;
+  // Particles into place; the pairs' records (after each buffer's particles)
+  // counted by generator, then placed: the one-process list is by generator,
+  // each generator's pairs (all from its owner) in that rank's order, so a
+  // stable counting sort by generator gives it.
+  std::vector<std::pair<const char*, const char*>> pair_bytes;  // per buffer
   for (const auto& b : all) {
     In in(b);
     const long cnt = in.get<long>();
@@ -298,27 +304,25 @@ EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, co
       whole.disk_torque[i] = in.get<double>();
       for (int wi = 0; wi < n_walls; ++wi) whole.wall_force[wi][i] = in.get<Vec3>();
     }
-    while (in.more()) {
-      Pair q;
-      q.a = in.get<std::int64_t>();
-      q.b = in.get<std::int64_t>();
-      q.image = in.get<std::int8_t>();
-      q.h = in.get<Vec3>();
-      q.f = in.get<Vec3>();
-      q.nxf = in.get<Vec3>();
-      q.overlap = in.get<double>();
-      q.gen = q.image != 0 ? q.a : std::min(q.a, q.b);  // PairList::generator_of, on global indices
-      if (q.gen < 0 || static_cast<std::size_t>(q.gen) >= total) throw std::logic_error("rank gather: pair out of range");
-      pairs.push_back(q);
-    }
+    if ((in.e - in.p) % kPairRecordBytes != 0) throw std::logic_error("rank gather: short pair record");
+    pair_bytes.emplace_back(in.p, in.e);
   }
-  // The one-process list: by generator, each generator's pairs (all from
-  // its owner) in that rank's order: a stable counting sort by generator.
+  auto load = [](const char* c, auto v) {
+    std::memcpy(&v, c, sizeof v);
+    return v;
+  };
+  auto generator = [&](const char* r) {
+    const auto pa = load(r, std::int64_t{}), pb = load(r + 8, std::int64_t{});
+    const auto g = load(r + 16, std::int8_t{}) != 0 ? pa : std::min(pa, pb);  // PairList::generator_of
+    if (g < 0 || static_cast<std::size_t>(g) >= total) throw std::logic_error("rank gather: pair out of range");
+    return static_cast<std::size_t>(g);
+  };
   std::vector<std::size_t> at(total + 1, 0);
-  for (const Pair& q : pairs) ++at[static_cast<std::size_t>(q.gen) + 1];
+  for (const auto& [p0, p1] : pair_bytes)
+    for (const char* r = p0; r < p1; r += kPairRecordBytes) ++at[generator(r) + 1];
   for (std::size_t i = 0; i < total; ++i) at[i + 1] += at[i];
   PairList& wl = whole.pairs;
-  const std::size_t np = pairs.size();
+  const std::size_t np = at[total];
   wl.a.resize(np);
   wl.b.resize(np);
   wl.image.resize(np);
@@ -326,16 +330,17 @@ EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, co
   wl.force.resize(np);
   wl.nxf.resize(np);
   wl.overlap.resize(np);
-  for (const Pair& q : pairs) {
-    const std::size_t k = at[static_cast<std::size_t>(q.gen)]++;
-    wl.a[k] = static_cast<std::int32_t>(q.a);
-    wl.b[k] = static_cast<std::int32_t>(q.b);
-    wl.image[k] = q.image;
-    wl.history[k] = q.h;
-    wl.force[k] = q.f;
-    wl.nxf[k] = q.nxf;
-    wl.overlap[k] = q.overlap;
-  }
+  for (const auto& [p0, p1] : pair_bytes)
+    for (const char* r = p0; r < p1; r += kPairRecordBytes) {
+      const std::size_t k = at[generator(r)]++;
+      wl.a[k] = static_cast<std::int32_t>(load(r, std::int64_t{}));
+      wl.b[k] = static_cast<std::int32_t>(load(r + 8, std::int64_t{}));
+      wl.image[k] = load(r + 16, std::int8_t{});
+      wl.history[k] = load(r + 17, Vec3{});
+      wl.force[k] = load(r + 17 + sizeof(Vec3), Vec3{});
+      wl.nxf[k] = load(r + 17 + 2 * sizeof(Vec3), Vec3{});
+      wl.overlap[k] = load(r + 17 + 3 * sizeof(Vec3), 0.0);
+    }
   whole.glued_omega = scalars.glued_omega;
   whole.time = scalars.time;
   whole.steps = scalars.steps;

@@ -27,9 +27,9 @@ class Args:
     steps_per_rebuild = 280.0
     sort_every = 20.0
     sort_ns_per_key = 100.0
-    chunk = 200.0
+    collect_every = 800.0
     gather_bytes_per_particle = 700.0
-    chunk_ns_per_particle = 1300.0
+    collect_ns_per_particle = 2000.0
     latency = 2e-6
     bandwidth = 10e9
 
@@ -62,11 +62,12 @@ class Model(unittest.TestCase):
         self.assertAlmostEqual(one["compute"], 50e-9 * 15465)
         self.assertEqual(sum(one.values()), one["compute"])
         g = (2, 1, model.grid_ghosts(a, R, H, n, 2, 1))
-        dec, s1 = model.step_time(a, 2, g, False), model.step_time(a, 2, g, True)
+        dec, today = model.step_time(a, 2, g, False), model.step_time(a, 2, g, True)
         self.assertAlmostEqual(dec["compute"], 50e-9 * (15465 / 2 + g[2]))
         self.assertEqual(dec["gather"], 0.0)
-        # stage 1 adds the whole-cell gather: bytes over the bandwidth plus the copy, per chunk
-        self.assertAlmostEqual(s1["gather"], (15465 * 700 * 0.5 / 10e9 + 15465 * 1300e-9) / 200)
+        # today adds the gathers to rank 0: the other ranks' bytes into its link plus
+        # its assembly, once per collect_every steps
+        self.assertAlmostEqual(today["gather"], (15465 * 700 * 0.5 / 10e9 + 15465 * 2000e-9) / 800)
 
 
 if __name__ == "__main__":
