@@ -98,6 +98,15 @@ std::size_t get_particle_at(In& in, Particles& w, std::size_t total) {
   for (auto& h : w.wall_history) h[i] = in.get<Vec3>();
   return i;
 }
+// The state's scalars (clock, disk, list flags): the same in a part and the whole.
+void copy_scalars(EngineState& to, const EngineState& from) {
+  to.glued_omega = from.glued_omega;
+  to.time = from.time;
+  to.steps = from.steps;
+  to.rebuilds = from.rebuilds;
+  to.need_rebuild = from.need_rebuild;
+  to.have_forces = from.have_forces;
+}
 void append(Particles& d, const Particles& s, std::size_t i) {
   d.id.push_back(s.id[i]);
   d.species.push_back(s.species[i]);
@@ -212,12 +221,7 @@ void SectorDomain::scatter(EngineState& s, int n_walls) {
     pl.nxf.push_back(pw.nxf[q]);
     pl.overlap.push_back(pw.overlap[q]);
   }
-  loc.glued_omega = s.glued_omega;
-  loc.time = s.time;
-  loc.steps = s.steps;
-  loc.rebuilds = s.rebuilds;
-  loc.need_rebuild = s.need_rebuild;
-  loc.have_forces = s.have_forces;
+  copy_scalars(loc, s);
   gidx_.assign(local.begin(), local.end());
   owned_ = own;
   std::vector<std::int32_t> ghosts;
@@ -341,12 +345,7 @@ EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, co
       wl.nxf[k] = load(r + 17 + 2 * sizeof(Vec3), Vec3{});
       wl.overlap[k] = load(r + 17 + 3 * sizeof(Vec3), 0.0);
     }
-  whole.glued_omega = scalars.glued_omega;
-  whole.time = scalars.time;
-  whole.steps = scalars.steps;
-  whole.rebuilds = scalars.rebuilds;
-  whole.need_rebuild = scalars.need_rebuild;
-  whole.have_forces = scalars.have_forces;
+  copy_scalars(whole, scalars);
   return whole;
 }
 

@@ -125,15 +125,50 @@ def resume(args, d, ranks, lam=LAMBDA):
         fail("resume of %s on %d ranks exited %d" % (d, ranks, r.returncode))
 
 
+# What a run writes that must be the one process's byte for byte (item 5 of
+# issue #29): the tables, the fields and the last snapshot; results.json
+# apart from the clocks and the thread count.
+SAME_FILES = ["timeseries.csv", "fields.csv", "profile.csv", "segregation.csv", "evolution.csv", "blocks.csv",
+              os.path.join("snapshots", "snap_000001.vtu")]
+CLOCK_KEYS = {"wall_seconds", "shear_wall_seconds", "particle_steps_per_second", "threads", "source_version"}
+
+
+def expect_same_outputs(one, other, what):
+    checked = 0
+    for name in SAME_FILES:
+        a, b = os.path.join(one, name), os.path.join(other, name)
+        if not os.path.exists(a):
+            continue
+        if not os.path.exists(b):
+            fail("%s wrote no %s" % (what, name))
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            if fa.read() != fb.read():
+                fail("%s: %s differs from one process's" % (what, name))
+        checked += 1
+    if checked < 5:
+        fail("only %d of the compared outputs exist in %s" % (checked, one))
+
+    def strip(j):
+        if isinstance(j, dict):
+            return {k: strip(v) for k, v in j.items() if k not in CLOCK_KEYS}
+        return j
+    with open(os.path.join(one, "results.json")) as fa, open(os.path.join(other, "results.json")) as fb:
+        if strip(json.load(fa)) != strip(json.load(fb)):
+            fail("%s: results.json differs from one process's beyond the clocks" % what)
+
+
 def case_digests(args, work):
-    want = digest(shear(args, work, "one"))
+    one = shear(args, work, "one")
+    want = digest(one)
     print("one process: %s" % want)
     layouts = [tuple(int(v) for v in l.split("x")) for l in args.layouts.split(",")]
     for ranks, threads in layouts:
-        got = digest(shear(args, work, "r%d_t%d" % (ranks, threads), ranks, threads))
+        d = shear(args, work, "r%d_t%d" % (ranks, threads), ranks, threads)
+        got = digest(d)
         print("%d ranks x %d threads: %s" % (ranks, threads, got))
         if got != want:
             fail("%d ranks x %d threads end at digest %s, one process at %s" % (ranks, threads, got, want))
+        expect_same_outputs(one, d, "%d ranks x %d threads" % (ranks, threads))
 
 
 def traffic(d):
