@@ -353,6 +353,15 @@ def case_bench(args, work):
         # Every step exchanges ghosts across two sector faces: some bytes, each way.
         if not j["bytes_sent_per_step_and_rank"]["ghost_exchange"]["mean"] > 0:
             fail("2-rank bench reports no ghost exchange")
+        # The cell stays distributed over the steps: the two ranks' arrays
+        # together are one process's plus the ghosts' (43 % of this small
+        # bed's particles), not the whole cell on each rank (>= 2x).
+        ratio = j["engine_bytes_per_particle"] / one["engine_bytes_per_particle"]
+        print("%s: engine arrays on 2 ranks, summed: %.2f x one process's" % (name, ratio))
+        if not 1.0 < ratio < 2.0:
+            fail("2 ranks hold %.2f x one process's engine arrays: not one cell split in two" % ratio)
+        if j["bytes_sent_per_step_and_rank"]["whole_cell_gathers"]["mean"] != 0:
+            fail("the timed steps gathered the whole cell")
     if not loaded["bed"]["loaded_from_state"] or fresh["bed"]["loaded_from_state"]:
         fail("the second 2-rank bench did not load the bed the first one wrote")
 
