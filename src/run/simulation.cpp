@@ -201,6 +201,7 @@ class Driver {
       const bool interrupted = parallel::any_rank(io::SignalGuard::count() > 0);
       const bool interval_due =
           parallel::root_says(io::wall_seconds_now() - last_checkpoint_ >= m_.config.checkpoint.interval_s);
+      const long checkpoints_before = st_.checkpoint_seq;  // one written below (end of settling) resets the interval
       // On ranks the cell stays distributed between chunks; it is gathered
       // only where this step's outputs or checks read it (docs/mpi.md).
       {
@@ -270,7 +271,7 @@ class Driver {
         log("interrupted by signal; resume with: shearzone resume " + dir_.dir());
         return kExitInterrupted;
       }
-      if (interval_due) checkpoint("interval");
+      if (interval_due && st_.checkpoint_seq == checkpoints_before) checkpoint("interval");
     }
     finish_run();
     return kExitOk;
