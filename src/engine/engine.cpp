@@ -118,15 +118,17 @@ void Engine::collect(Collect where) {
     particles_replaced();
     return;
   }
-  if (local_) return;  // rank 0 holds the whole view already
+  if (root_view_) return;  // collected since the last run, on every rank alike
   EngineState whole;
   domain_->gather_to_root(st_, walls_.count(), whole);
+  root_view_ = true;
   if (!domain_->is_root()) return;
   local_ = std::make_unique<EngineState>(std::move(st_));
   st_ = std::move(whole);
 }
 
 void Engine::resume_part() {
+  root_view_ = false;
   if (!local_) return;
   // The driver's control between runs (set_glued_omega) applies to the part.
   local_->glued_omega = st_.glued_omega;
@@ -576,7 +578,7 @@ std::size_t Engine::memory_bytes() const {
 void Engine::restore(const DataBundle& b) {
   profile_.restart_trial();  // other particles, another memory order
   restore_state(b, st_, walls_, cfg_.damping, cfg_.dt);
-  spread_ = false;  // the whole cell on this process; the next ranked run scatters it
+  spread_ = root_view_ = false;  // the whole cell on this process; the next ranked run scatters it
   local_.reset();
   particles_replaced();
 }

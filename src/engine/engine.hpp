@@ -200,6 +200,7 @@ class Engine {
   // Ranked: st_ holds this rank's part (after run_distributed), or, on rank
   // 0 after collect(Root), the whole cell while local_ keeps its part.
   bool spread_ = false;
+  bool root_view_ = false;  // collect(Root) since the last run (every rank)
   std::unique_ptr<EngineState> local_;
 };
 

@@ -178,6 +178,7 @@ TEST(RankDomain, DistributedRunsCollectTheOneProcessCell) {
   e.set_rank_domain(std::make_shared<parallel::SectorDomain>(e.wedge()));
   e.run_distributed(200);
   e.collect(Engine::Collect::Root);
+  e.collect(Engine::Collect::Root);  // again before a run: no second gather (a rank alone would hang)
   EXPECT_EQ(e.whole_here(), parallel::is_root() || ranks == 1);
   if (parallel::is_root()) {
     EXPECT_EQ(e.particles().size(), gas.p.size());
