@@ -217,8 +217,9 @@ int run_bench(const BenchOptions& o) {
 #ifdef __GLIBC__
   malloc_trim(0);  // freed pages back to the system: the resident memory is what the run holds
 #endif
-  const double rss_now = parallel::sum_all(io::rss_bytes());
-  const double rss_now_rank_max = parallel::max_all(io::rss_bytes());
+  const double rss_mine = io::rss_bytes();
+  const double rss_now = parallel::sum_all(rss_mine);
+  const double rss_now_rank_max = parallel::max_all(rss_mine);
   double gather_seconds = 0;
   if (domain) {
     parallel::barrier();

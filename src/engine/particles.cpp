@@ -11,13 +11,25 @@ void apply(std::vector<T>& a, const std::vector<std::int32_t>& order, std::vecto
 }
 }  // namespace
 
+namespace {
+// f(array) for every per-particle array of p.
+template <class F>
+void each_array(Particles& p, F&& f) {
+  f(p.id);
+  f(p.species);
+  f(p.motion);
+  for (auto* a : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia}) f(*a);
+  for (auto* a : {&p.x, &p.v, &p.w, &p.f, &p.t}) f(*a);
+  for (auto& h : p.wall_history) f(h);
+}
+}  // namespace
+
 void Particles::reserve(std::size_t n) {
-  id.reserve(n);
-  species.reserve(n);
-  motion.reserve(n);
-  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) a->reserve(n);
-  for (auto* a : {&x, &v, &w, &f, &t}) a->reserve(n);
-  for (auto& h : wall_history) h.reserve(n);
+  each_array(*this, [n](auto& a) { a.reserve(n); });
+}
+
+void Particles::resize(std::size_t n) {
+  each_array(*this, [n](auto& a) { a.resize(n); });
 }
 
 void Particles::permute(const std::vector<std::int32_t>& order) {

@@ -47,6 +47,8 @@ struct Particles {
   // Room for n particles in every array (a set built particle by particle
   // holds no more than it needs).
   void reserve(std::size_t n);
+  // n particles in every array (new ones value-initialised: zero).
+  void resize(std::size_t n);
 
   // Reorder every array by `order` (new index k takes old index order[k]).
   void permute(const std::vector<std::int32_t>& order);

@@ -60,42 +60,37 @@ void put_particle(Out& o, const Particles& p, std::size_t i, std::int64_t g) {
   o.put(p.t[i]);
   for (const auto& h : p.wall_history) o.put(h[i]);
 }
+// put_particle's fields (after the global index) into particle i of p.
+void get_fields(In& in, Particles& p, std::size_t i) {
+  p.id[i] = in.get<std::int64_t>();
+  p.species[i] = in.get<std::int32_t>();
+  p.motion[i] = in.get<std::uint8_t>();
+  p.radius[i] = in.get<double>();
+  p.mass[i] = in.get<double>();
+  p.inv_mass[i] = in.get<double>();
+  p.inv_inertia[i] = in.get<double>();
+  p.x[i] = in.get<Vec3>();
+  p.v[i] = in.get<Vec3>();
+  p.w[i] = in.get<Vec3>();
+  p.f[i] = in.get<Vec3>();
+  p.t[i] = in.get<Vec3>();
+  for (auto& h : p.wall_history) h[i] = in.get<Vec3>();
+}
+// A put_particle record appended to p; returns its global index.
 std::int64_t get_particle(In& in, Particles& p) {
   const auto g = in.get<std::int64_t>();
-  p.id.push_back(in.get<std::int64_t>());
-  p.species.push_back(in.get<std::int32_t>());
-  p.motion.push_back(in.get<std::uint8_t>());
-  p.radius.push_back(in.get<double>());
-  p.mass.push_back(in.get<double>());
-  p.inv_mass.push_back(in.get<double>());
-  p.inv_inertia.push_back(in.get<double>());
-  p.x.push_back(in.get<Vec3>());
-  p.v.push_back(in.get<Vec3>());
-  p.w.push_back(in.get<Vec3>());
-  p.f.push_back(in.get<Vec3>());
-  p.t.push_back(in.get<Vec3>());
-  for (auto& h : p.wall_history) h.push_back(in.get<Vec3>());
+  const std::size_t i = p.size();
+  p.resize(i + 1);
+  get_fields(in, p, i);
   return g;
 }
-// get_particle into place: the record's global index g is its index in w
+// A put_particle record into place: its global index g is its index in w
 // (sized `total`); returns it.
 std::size_t get_particle_at(In& in, Particles& w, std::size_t total) {
   const auto g = in.get<std::int64_t>();
   if (g < 0 || static_cast<std::size_t>(g) >= total) throw std::logic_error("rank gather: global index out of range");
   const auto i = static_cast<std::size_t>(g);
-  w.id[i] = in.get<std::int64_t>();
-  w.species[i] = in.get<std::int32_t>();
-  w.motion[i] = in.get<std::uint8_t>();
-  w.radius[i] = in.get<double>();
-  w.mass[i] = in.get<double>();
-  w.inv_mass[i] = in.get<double>();
-  w.inv_inertia[i] = in.get<double>();
-  w.x[i] = in.get<Vec3>();
-  w.v[i] = in.get<Vec3>();
-  w.w[i] = in.get<Vec3>();
-  w.f[i] = in.get<Vec3>();
-  w.t[i] = in.get<Vec3>();
-  for (auto& h : w.wall_history) h[i] = in.get<Vec3>();
+  get_fields(in, w, i);
   return i;
 }
 // The state's scalars (clock, disk, list flags): the same in a part and the whole.
@@ -285,12 +280,7 @@ EngineState SectorDomain::assemble(const std::vector<std::vector<char>>& all, co
   }
   EngineState whole;
   Particles& w = whole.p;
-  w.id.resize(total);
-  w.species.resize(total);
-  w.motion.resize(total);
-  for (auto* v : {&w.radius, &w.mass, &w.inv_mass, &w.inv_inertia}) v->resize(total);
-  for (auto* v : {&w.x, &w.v, &w.w, &w.f, &w.t}) v->resize(total);
-  for (auto& h : w.wall_history) h.resize(total);
+  w.resize(total);
   whole.x_ref.resize(total);
   whole.disk_torque.resize(total);
   for (int wi = 0; wi < n_walls; ++wi) whole.wall_force[wi].resize(total);
